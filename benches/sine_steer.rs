@@ -10,8 +10,9 @@ use std::ffi::{c_void, CString};
 
 use nalgebra::SVector;
 use vehicle_fmu::fmi::exports::*;
+use vehicle_fmu::fmi::instance::Instance;
 use vehicle_fmu::fmi::types::*;
-use vehicle_fmu::integrator::OdeSystem;
+use vehicle_fmu::integrator::Stats;
 use vehicle_fmu::models::single_track::md::{self, vr};
 use vehicle_fmu::models::single_track::System;
 use vehicle_fmu::physics::single_track::{initial_state, Inputs, Params, N};
@@ -29,8 +30,8 @@ fn steer(t: f64) -> f64 {
     2f64.to_radians() * (std::f64::consts::PI * t).sin()
 }
 
-/// One manoeuvre through the C ABI; returns the final yaw rate.
-fn fmu_run(cb: &Fmi2CallbackFunctions, guid: &CString) -> f64 {
+/// One manoeuvre through the C ABI; returns the final yaw rate and the integrator's work.
+fn fmu_run(cb: &Fmi2CallbackFunctions, guid: &CString) -> (f64, Stats) {
     let c = unsafe { fmi2Instantiate(c"bench".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), cb, 0, 0) };
     fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
     fmi2EnterInitializationMode(c);
@@ -43,8 +44,10 @@ fn fmu_run(cb: &Fmi2CallbackFunctions, guid: &CString) -> f64 {
         assert_eq!(fmi2DoStep(c, t, 0.01, 1), 0);
         unsafe { fmi2GetReal(c, &vr::R, 1, &mut r) };
     }
+    // SAFETY: the component is this library's `Instance`, alive until freed below.
+    let stats = unsafe { &*(c as *const Instance) }.stats();
     unsafe { fmi2FreeInstance(c) };
-    r
+    (r, stats)
 }
 
 /// The same manoeuvre with classical RK4 at a fixed step `h` (no error control).
@@ -84,9 +87,10 @@ fn main() {
     let reps = 31;
     let (mut t_fmu, mut t_rk4) = (Vec::new(), Vec::new());
     let (mut r_fmu, mut r_rk4) = (0.0, 0.0);
+    let mut stats = Stats::default();
     for _ in 0..reps {
         let t0 = cpu_seconds();
-        r_fmu = fmu_run(&cb, &guid);
+        (r_fmu, stats) = fmu_run(&cb, &guid);
         let t1 = cpu_seconds();
         r_rk4 = rk4_run(rk4_h);
         let t2 = cpu_seconds();
@@ -98,4 +102,8 @@ fn main() {
     println!("  FMU via C ABI (RODAS4, rtol 1e-6): {:8.3} ms   final r = {r_fmu:.9}", a * 1e3);
     println!("  explicit RK4, fixed h = {} ms:     {:8.3} ms   final r = {r_rk4:.9}", rk4_h * 1e3, b * 1e3);
     println!("  ratio FMU / RK4 = {:.2}", a / b);
+    println!(
+        "  FMU work: {} steps, {} rejected, {} RHS, {} Jacobians, {} LU",
+        stats.steps, stats.rejected, stats.rhs_evals, stats.jac_evals, stats.lu
+    );
 }

@@ -129,8 +129,10 @@ fn bad_blobs_are_refused_with_a_message_and_the_instance_stays_usable() {
     magic[0] = b'X';
     cases.push(("wrong magic", magic, "magic"));
     let mut version = good.clone();
-    version[8..12].copy_from_slice(&2u32.to_le_bytes());
-    cases.push(("wrong version", version, "version 2"));
+    let next = vehicle_fmu::fmi::snapshot::FORMAT_VERSION + 1;
+    version[8..12].copy_from_slice(&next.to_le_bytes());
+    let next_msg = format!("version {next}");
+    cases.push(("wrong version", version, next_msg.as_str()));
     // Another model: the GUID's first hex digit changed (the checksum is resealed).
     let mut foreign = good.clone();
     let at = foreign.windows(2).position(|w| w == b"{6").unwrap() + 1;
@@ -138,10 +140,10 @@ fn bad_blobs_are_refused_with_a_message_and_the_instance_stays_usable() {
     reseal(&mut foreign);
     cases.push(("foreign model", foreign, "GUID"));
     // A NaN state behind a valid checksum. The model's part ends the blob: x (count +
-    // 8 values), rtol, atol (count + 8), h_max, max_steps, h, 6 counters, du (count + 7);
-    // x[0] is 272 bytes before the end.
+    // 8 values), rtol, atol (count + 8), h_max, max_steps, h, h_first, 6 counters, du
+    // (count + 7); x[0] is 280 bytes before the end.
     let mut nan = good.clone();
-    let off = nan.len() - 272;
+    let off = nan.len() - 280;
     nan[off..off + 8].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
     reseal(&mut nan);
     cases.push(("NaN state", nan, "not finite"));

@@ -193,6 +193,7 @@ where
         }
         self.x = x0;
         self.integrator.h = 0.0;
+        self.integrator.h_first = 0.0;
         self.du = [0.0; NU];
         self.update_outputs(values);
         Ok(())
@@ -300,6 +301,7 @@ where
         w.f64(ig.h_max);
         w.u64(ig.max_steps);
         w.f64(ig.h);
+        w.f64(ig.h_first);
         let s = &ig.stats;
         for c in [s.steps, s.rejected, s.rhs_evals, s.jac_evals, s.lu, s.time_derivative_evals] {
             w.u64(c);
@@ -325,6 +327,10 @@ where
         if h < 0.0 {
             return Err(format!("proposed step size = {h} is negative"));
         }
+        let h_first = r.finite("proposed first step size")?;
+        if h_first < 0.0 {
+            return Err(format!("proposed first step size = {h_first} is negative"));
+        }
         let mut c = [0u64; 6];
         for (i, v) in c.iter_mut().enumerate() {
             *v = r.u64(&format!("integrator counter {i}"))?;
@@ -339,6 +345,7 @@ where
         ig.h_max = h_max;
         ig.max_steps = max_steps;
         ig.h = h;
+        ig.h_first = h_first;
         ig.stats = Stats { steps: c[0], rejected: c[1], rhs_evals: c[2], jac_evals: c[3], lu: c[4], time_derivative_evals: c[5] };
         self.du = du;
         Ok(())
