@@ -1,7 +1,8 @@
 //! Cost of the reference manoeuvre through the C ABI: 10 s of 0.5 Hz, 2 deg sine
 //! steer at 20 m/s in 10 ms communication steps (fmi2SetReal, fmi2DoStep, fmi2GetReal per
 //! step), against the same manoeuvre integrated by explicit RK4 at the largest fixed step
-//! that is stable for the wheel-slip mode, measured side by side in one run.
+//! that is stable for the wheel-slip mode, measured side by side in one run; and the same
+//! manoeuvre through DoubleTrack.fmu.
 //!
 //! Run: `cargo bench --bench sine_steer`. Reports CPU time per manoeuvre (process CPU
 //! clock, median of repetitions) and the ratio.
@@ -13,6 +14,7 @@ use vehicle_fmu::fmi::exports::*;
 use vehicle_fmu::fmi::instance::Instance;
 use vehicle_fmu::fmi::types::*;
 use vehicle_fmu::integrator::Stats;
+use vehicle_fmu::models::double_track::md as dt;
 use vehicle_fmu::models::single_track::md::{self, vr};
 use vehicle_fmu::models::single_track::System;
 use vehicle_fmu::physics::single_track::{initial_state, Inputs, Params, N};
@@ -30,8 +32,9 @@ fn steer(t: f64) -> f64 {
     2f64.to_radians() * (std::f64::consts::PI * t).sin()
 }
 
-/// One manoeuvre through the C ABI; returns the final yaw rate and the integrator's work.
-fn fmu_run(cb: &Fmi2CallbackFunctions, guid: &CString) -> (f64, Stats) {
+/// One manoeuvre through the C ABI, the steer set on every value reference of `steer`;
+/// returns the final yaw rate (value reference `r_vr`) and the integrator's work.
+fn fmu_run(cb: &Fmi2CallbackFunctions, guid: &CString, steer_vrs: &[u32], r_vr: u32) -> (f64, Stats) {
     let c = unsafe { fmi2Instantiate(c"bench".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), cb, 0, 0) };
     fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
     fmi2EnterInitializationMode(c);
@@ -39,10 +42,10 @@ fn fmu_run(cb: &Fmi2CallbackFunctions, guid: &CString) -> (f64, Stats) {
     let mut r = 0.0;
     for k in 0..1000 {
         let t = k as f64 * 0.01;
-        let d = steer(t);
-        unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &d) };
+        let d = [steer(t); 2];
+        unsafe { fmi2SetReal(c, steer_vrs.as_ptr(), steer_vrs.len(), d.as_ptr()) };
         assert_eq!(fmi2DoStep(c, t, 0.01, 1), 0);
-        unsafe { fmi2GetReal(c, &vr::R, 1, &mut r) };
+        unsafe { fmi2GetReal(c, &r_vr, 1, &mut r) };
     }
     // SAFETY: the component is this library's `Instance`, alive until freed below.
     let stats = unsafe { &*(c as *const Instance) }.stats();
@@ -81,29 +84,36 @@ fn main() {
     };
     let cb = Fmi2CallbackFunctions { logger: Some(logger), allocate_memory: None, free_memory: None, step_finished: None, component_environment: std::ptr::null_mut() };
     let guid = CString::new(md::GUID).unwrap();
+    let guid_dt = CString::new(dt::GUID).unwrap();
     // RK4 is stable for h |lambda| < 2.78: lambda = -17,400/20 -> h < 3.2 ms; 2 ms is the
     // largest step dividing 10 ms that keeps a margin.
     let rk4_h = 0.002;
     let reps = 31;
-    let (mut t_fmu, mut t_rk4) = (Vec::new(), Vec::new());
-    let (mut r_fmu, mut r_rk4) = (0.0, 0.0);
-    let mut stats = Stats::default();
+    let (mut t_fmu, mut t_rk4, mut t_dt) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut r_fmu, mut r_rk4, mut r_dt) = (0.0, 0.0, 0.0);
+    let (mut stats, mut stats_dt) = (Stats::default(), Stats::default());
     for _ in 0..reps {
         let t0 = cpu_seconds();
-        (r_fmu, stats) = fmu_run(&cb, &guid);
+        (r_fmu, stats) = fmu_run(&cb, &guid, &[vr::DELTA_F], vr::R);
         let t1 = cpu_seconds();
         r_rk4 = rk4_run(rk4_h);
         let t2 = cpu_seconds();
+        (r_dt, stats_dt) = fmu_run(&cb, &guid_dt, &[dt::vr::DELTA_FL, dt::vr::DELTA_FR], dt::vr::R);
+        let t3 = cpu_seconds();
         t_fmu.push(t1 - t0);
         t_rk4.push(t2 - t1);
+        t_dt.push(t3 - t2);
     }
-    let (a, b) = (median(t_fmu), median(t_rk4));
+    let (a, b, d) = (median(t_fmu), median(t_rk4), median(t_dt));
     println!("sine steer 10 s @ 10 ms, median of {reps} (CPU):");
     println!("  FMU via C ABI (RODAS4, rtol 1e-6): {:8.3} ms   final r = {r_fmu:.9}", a * 1e3);
     println!("  explicit RK4, fixed h = {} ms:     {:8.3} ms   final r = {r_rk4:.9}", rk4_h * 1e3, b * 1e3);
     println!("  ratio FMU / RK4 = {:.2}", a / b);
-    println!(
-        "  FMU work: {} steps, {} rejected, {} RHS, {} Jacobians, {} LU",
-        stats.steps, stats.rejected, stats.rhs_evals, stats.jac_evals, stats.lu
-    );
+    println!("  DoubleTrack.fmu, same steer on both front wheels: {:8.3} ms   final r = {r_dt:.9}", d * 1e3);
+    for (name, s) in [("SingleTrack", stats), ("DoubleTrack", stats_dt)] {
+        println!(
+            "  {name} work: {} steps, {} rejected, {} RHS, {} Jacobians, {} LU",
+            s.steps, s.rejected, s.rhs_evals, s.jac_evals, s.lu
+        );
+    }
 }
