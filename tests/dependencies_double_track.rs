@@ -96,11 +96,15 @@ fn declared_dependencies_are_exactly_the_sparsity_of_the_exact_jacobian() {
             let xd: [Dual64; N] = std::array::from_fn(|i| Dual64::new(x[i], if k == i { 1.0 } else { 0.0 }));
             let ud: [Dual64; NU] = std::array::from_fn(|j| Dual64::new(u[j], if k == N + j { 1.0 } else { 0.0 }));
             let mut hits = Vec::new();
-            let dx = model.eval(&xd, &ud, |var, v: Dual64| {
-                if v.eps != 0.0 {
-                    hits.push(var);
-                }
-            });
+            let dx = model.eval(
+                &xd,
+                &ud,
+                Some(&mut |var, v: Dual64| {
+                    if v.eps != 0.0 {
+                        hits.push(var);
+                    }
+                }),
+            );
             for (i, d) in dx.iter().enumerate() {
                 if d.eps != 0.0 {
                     hits.push(DoubleTrack::DERIVATIVES[i]);

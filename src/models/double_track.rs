@@ -204,8 +204,9 @@ impl OdeModel<N, NU> for DoubleTrack {
         ))
     }
 
-    fn eval<T: Real>(&self, x: &[T; N], u: &[T; NU], mut out: impl FnMut(usize, T)) -> [T; N] {
+    fn eval<T: Real>(&self, x: &[T; N], u: &[T; NU], out: Option<&mut dyn FnMut(usize, T)>) -> [T; N] {
         let (dx, d) = dt::rhs(&self.p, &Inputs::from_array(*u), x);
+        let Some(out) = out else { return dx };
         let (v_x, v_y) = (x[s::VX], x[s::VY]);
         out(idx::V, hypot(v_x, v_y));
         out(idx::BETA, if v_x.re() == 0.0 && v_y.re() == 0.0 { T::from(0.0) } else { v_y.atan2(v_x) });

@@ -43,10 +43,11 @@ pub trait OdeModel<const N: usize, const NU: usize>: Clone + Send + 'static {
     fn validate(&self, values: &[f64]) -> Result<(), String>;
     /// The initial state from the start values (after [`OdeModel::validate`]).
     fn initial_state(&self, values: &[f64]) -> Result<[f64; N], String>;
-    /// `dx/dt`; every other computed variable `g_k(x, u)` (not the states, not the
-    /// derivatives) goes to `out(value_index, value)`. Generic over the scalar, so that
+    /// `dx/dt`; with `Some(out)` every other computed variable `g_k(x, u)` (not the
+    /// states, not the derivatives) goes to `out(value_index, value)`, and with `None`
+    /// (the integrator) the output-only work is skipped. Generic over the scalar, so that
     /// one evaluation with dual numbers gives exact derivatives.
-    fn eval<T: Real>(&self, x: &[T; N], u: &[T; NU], out: impl FnMut(usize, T)) -> [T; N];
+    fn eval<T: Real>(&self, x: &[T; N], u: &[T; NU], out: Option<&mut dyn FnMut(usize, T)>) -> [T; N];
 
     /// Linear change of variables `y = B x` in which the integrator works (default: the
     /// identity). Applied to states and, being linear, to their rates.
@@ -59,7 +60,7 @@ pub trait OdeModel<const N: usize, const NU: usize>: Clone + Send + 'static {
 fn eval_in_basis<M: OdeModel<N, NU>, T: Real, const N: usize, const NU: usize>(model: &M, y: &[T; N], u: &[T; NU]) -> [T; N] {
     let mut x = *y;
     M::from_basis(&mut x);
-    let mut f = model.eval(&x, u, |_, _| {});
+    let mut f = model.eval(&x, u, None);
     M::to_basis(&mut f);
     f
 }
@@ -150,7 +151,7 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> OdeFmu<M, N, NU> {
         for i in 0..N {
             emit(M::STATES[i], x[i]);
         }
-        let dx = model.eval(x, u, &mut emit);
+        let dx = model.eval(x, u, Some(&mut emit));
         for i in 0..N {
             emit(M::DERIVATIVES[i], dx[i]);
         }
@@ -257,7 +258,7 @@ where
 
     fn derivatives(&self, values: &[f64], out: &mut [f64]) {
         let model = M::from_values(values);
-        out.copy_from_slice(&model.eval(&self.x, &Self::inputs(values), |_, _| {}));
+        out.copy_from_slice(&model.eval(&self.x, &Self::inputs(values), None));
     }
 
     fn directional_derivative(&self, values: &[f64], knowns: &[usize], seed: &[f64], unknowns: &[usize], out: &mut [f64]) -> Result<(), usize> {
@@ -282,7 +283,7 @@ where
     fn output_derivatives(&self, values: &[f64], unknowns: &[usize], out: &mut [f64]) -> Result<(), usize> {
         let model = M::from_values(values);
         let u0 = Self::inputs(values);
-        let dx = model.eval(&self.x, &u0, |_, _| {});
+        let dx = model.eval(&self.x, &u0, None);
         let x: [Dual64; N] = std::array::from_fn(|i| Dual64::new(self.x[i], dx[i]));
         let u: [Dual64; NU] = std::array::from_fn(|j| Dual64::new(u0[j], self.du[j]));
         Self::pick(&model, &x, &u, unknowns, out)
