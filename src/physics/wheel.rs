@@ -25,7 +25,8 @@ pub fn speed_floor<T: Real>(s: T, v_low: f64) -> T {
 /// Slip angle `-atan(v_yw / |v_xw|)` with the floored denominator (finite at rest).
 #[inline]
 pub fn slip_angle<T: Real>(v_xw: T, v_yw: T, v_low: f64) -> T {
-    (-v_yw).atan2(speed_floor(v_xw.abs(), v_low))
+    // floor >= v_low > 0: atan2(-v_yw, floor) = atan(-v_yw / floor), cheaper, and exactly odd in v_yw.
+    (-v_yw / speed_floor(v_xw.abs(), v_low)).atan()
 }
 
 /// Slip ratio `(omega R - v_xw) / max(|omega R|, |v_xw|)` with the floored denominator.
