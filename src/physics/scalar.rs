@@ -32,6 +32,17 @@ pub fn sinc<T: Real>(x: T) -> T {
     }
 }
 
+/// `(sin(x), sinc(x))` from one sine: exactly `x.sin()` and [`sinc`]`(x)`.
+#[inline]
+pub fn sin_sinc<T: Real>(x: T) -> (T, T) {
+    let s = x.sin();
+    if x.re().abs() < SERIES_BELOW {
+        (s, sinc(x))
+    } else {
+        (s, s / x)
+    }
+}
+
 /// `atan(x)/x`, with its value 1 at `x = 0` and exact derivatives there.
 ///
 /// ```text

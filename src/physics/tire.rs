@@ -1,6 +1,6 @@
 //! Simplified Pacejka Magic Formula and the traction ellipse of the CTU report (eqs 7-17).
 
-use super::scalar::{atanc, c, sinc, Real};
+use super::scalar::{atanc, c, sin_sinc, sinc, Real};
 
 /// Coefficients of the simplified Magic Formula for one direction of one tire.
 ///
@@ -373,8 +373,9 @@ fn ellipse_scaling<T: Real>(fx: T, fx_l: T, dx: f64, fy: T, fy_a: T, dy: f64, la
         return (c(0.0), c(0.0));
     }
     let inv = mu_fz.recip();
-    let qx = fx_l * inv * alpha.sin() * (1.0 / dy);
-    let qy = fy_a / sinc(alpha) * inv * lambda * (1.0 / dx);
+    let (sin_a, sinc_a) = sin_sinc(alpha);
+    let qx = fx_l * inv * sin_a * (1.0 / dy);
+    let qy = fy_a / sinc_a * inv * lambda * (1.0 / dx);
     let one = c::<T>(1.0);
     (fx / (one + qx * qx).sqrt(), fy / (one + qy * qy).sqrt())
 }
