@@ -404,10 +404,13 @@ fn solve5<T: Real>(mut m: [[T; 5]; 5], mut b: [T; 5]) -> Option<[T; 5]> {
         if !(m[piv][k].re().abs() > 1e-14 * scale) {
             return None;
         }
-        m.swap(k, piv);
-        b.swap(k, piv);
+        if piv != k {
+            m.swap(k, piv);
+            b.swap(k, piv);
+        }
+        let inv = m[k][k].recip();
         for i in k + 1..5 {
-            let f = m[i][k] / m[k][k];
+            let f = m[i][k] * inv;
             for j in k..5 {
                 m[i][j] = m[i][j] - f * m[k][j];
             }
@@ -492,8 +495,12 @@ pub fn chassis_accelerations<T: Real>(
     let mut rhs = [z; 5];
     let iw: [V3<T>; 5] = [ww[0], ww[1], inertia(&ww[2]), inertia(&ww[3]), inertia(&ww[4])];
     for j in 0..5 {
-        for k in 0..5 {
+        // M is symmetric (I is): compute the upper triangle, mirror the rest.
+        for k in j..5 {
             mass[j][k] = dot(&vv[j], &vv[k]) * pr.m + dot(&ww[j], &iw[k]);
+        }
+        for k in 0..j {
+            mass[j][k] = mass[k][j];
         }
         rhs[j] = q_forces[j] - dot(&vv[j], &b_g) * pr.m - dot(&ww[j], &euler_rest);
     }
