@@ -619,3 +619,60 @@ pub fn initial_state(pr: &Params, u: &Inputs, v: f64, beta: f64, r: f64, pose: [
     x[s::PSI] = pose[2];
     x
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_dual::Dual64;
+
+    /// A deterministic, well-conditioned 5x5 system that needs pivoting (small diagonal).
+    fn system() -> ([[f64; 5]; 5], [f64; 5], [[f64; 5]; 5], [f64; 5]) {
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut m = [[0.0; 5]; 5];
+        let mut dm = [[0.0; 5]; 5];
+        for i in 0..5 {
+            for j in 0..5 {
+                m[i][j] = next() + if (i + 1) % 5 == j { 3.0 } else { 0.0 };
+                dm[i][j] = next();
+            }
+        }
+        let b = std::array::from_fn(|_| next());
+        let db = std::array::from_fn(|_| next());
+        (m, b, dm, db)
+    }
+
+    #[test]
+    fn solve5_residual_and_exact_derivative() {
+        let (m, b, dm, db) = system();
+        let md: [[Dual64; 5]; 5] = std::array::from_fn(|i| std::array::from_fn(|j| Dual64::new(m[i][j], dm[i][j])));
+        let bd: [Dual64; 5] = std::array::from_fn(|i| Dual64::new(b[i], db[i]));
+        let a = solve5(md, bd).unwrap();
+        let norm = |v: &[f64; 5]| v.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+        let m_norm = m.iter().map(|r| r.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max);
+        let (a0, da): ([f64; 5], [f64; 5]) = (a.map(|x| x.re), a.map(|x| x.eps));
+        // m a = b to rounding, and its derivative m da + dm a = db (the solution's exact
+        // derivative), both to a few ulps of ||m|| ||a||.
+        for i in 0..5 {
+            let r: f64 = b[i] - (0..5).map(|j| m[i][j] * a0[j]).sum::<f64>();
+            let dr: f64 = db[i] - (0..5).map(|j| m[i][j] * da[j] + dm[i][j] * a0[j]).sum::<f64>();
+            assert!(r.abs() <= 1e-14 * m_norm * norm(&a0), "row {i}: residual {r:e}");
+            assert!(dr.abs() <= 1e-14 * m_norm * (norm(&da) + norm(&a0)), "row {i}: derivative residual {dr:e}");
+        }
+        // f64 gives the dual's real part.
+        let a64 = solve5(m, b).unwrap();
+        for i in 0..5 {
+            assert!((a64[i] - a0[i]).abs() <= 1e-14 * norm(&a0), "{a64:?} vs {a0:?}");
+        }
+    }
+
+    #[test]
+    fn solve5_refuses_a_singular_matrix() {
+        let (mut m, b, _, _) = system();
+        m[3] = m[1];
+        assert!(solve5(m, b).is_none());
+    }
+}
