@@ -17,7 +17,9 @@
 //! allocated per step. The state of the integrator is its proposed next step size, so a
 //! clone of the struct is a complete snapshot.
 
-use nalgebra::{Const, DimMin, SMatrix, SVector};
+use nalgebra::{SMatrix, SVector};
+
+use super::lu::Lu;
 
 /// A system `y' = f(t, y)` with an exact Jacobian.
 pub trait OdeSystem<const N: usize> {
@@ -149,10 +151,7 @@ fn all_finite<const N: usize>(v: &SVector<f64, N>) -> Option<usize> {
     v.iter().position(|x| !x.is_finite())
 }
 
-impl<const N: usize> Rodas4<N>
-where
-    Const<N>: DimMin<Const<N>, Output = Const<N>>,
-{
+impl<const N: usize> Rodas4<N> {
     /// Weighted max norm of the error estimate `e`: every component within its own
     /// tolerance `atol_i + rtol w_i max(|y0_i|, |y1_i|)`. (An RMS norm lets one component
     /// carry sqrt(N) times its tolerance, which the wheel-slip outputs magnify.)
@@ -215,12 +214,12 @@ where
             for i in 0..N {
                 w[(i, i)] += inv;
             }
-            let lu = w.lu();
+            let lu = Lu::factor(&w);
             self.stats.lu += 1;
-            if !lu.is_invertible() {
+            let Some(lu) = lu else {
                 return Err(Failure::Singular { t, h: h_step });
-            }
-            let solve = |b: SVector<f64, N>| lu.solve(&b).unwrap_or_else(|| SVector::repeat(f64::NAN));
+            };
+            let solve = |b: SVector<f64, N>| lu.solve(&b);
             let ih = 1.0 / h_step;
             // gamma_i h f_t, or nothing for an autonomous system.
             let tt = |g: f64, b: SVector<f64, N>| match &ft {

@@ -11,7 +11,7 @@
 
 use std::marker::PhantomData;
 
-use nalgebra::{Const, DimMin, SMatrix, SVector};
+use nalgebra::{SMatrix, SVector};
 use num_dual::{Dual64, DualSVec64};
 
 use super::wire::{Reader, Writer};
@@ -175,10 +175,7 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> OdeFmu<M, N, NU> {
     }
 }
 
-impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N, NU>
-where
-    Const<N>: DimMin<Const<N>, Output = Const<N>>,
-{
+impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N, NU> {
     fn set_tolerance(&mut self, rtol: f64) {
         self.integrator.rtol = rtol;
         self.integrator.atol = SVector::from(M::NOMINALS) * rtol;
