@@ -32,11 +32,12 @@ fn steer(t: f64) -> f64 {
     2f64.to_radians() * (std::f64::consts::PI * t).sin()
 }
 
-/// One manoeuvre through the C ABI, the steer set on every value reference of `steer`;
-/// returns the final yaw rate (value reference `r_vr`) and the integrator's work.
-fn fmu_run(cb: &Fmi2CallbackFunctions, guid: &CString, steer_vrs: &[u32], r_vr: u32) -> (f64, Stats) {
+/// One manoeuvre through the C ABI, the steer set on every value reference of `steer`,
+/// at the FMU's default tolerance or at `tolerance`; returns the final yaw rate (value
+/// reference `r_vr`) and the integrator's work.
+fn fmu_run(cb: &Fmi2CallbackFunctions, guid: &CString, steer_vrs: &[u32], r_vr: u32, tolerance: Option<f64>) -> (f64, Stats) {
     let c = unsafe { fmi2Instantiate(c"bench".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), cb, 0, 0) };
-    fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
+    fmi2SetupExperiment(c, tolerance.is_some() as i32, tolerance.unwrap_or(0.0), 0.0, 0, 0.0);
     fmi2EnterInitializationMode(c);
     fmi2ExitInitializationMode(c);
     let mut r = 0.0;
@@ -91,26 +92,31 @@ fn main() {
     let reps = 31;
     let (mut t_fmu, mut t_rk4, mut t_dt) = (Vec::new(), Vec::new(), Vec::new());
     let (mut r_fmu, mut r_rk4, mut r_dt) = (0.0, 0.0, 0.0);
-    let (mut stats, mut stats_dt) = (Stats::default(), Stats::default());
+    let (mut stats, mut stats_dt, mut stats_loose) = (Stats::default(), Stats::default(), Stats::default());
+    let mut t_loose = Vec::new();
     for _ in 0..reps {
         let t0 = cpu_seconds();
-        (r_fmu, stats) = fmu_run(&cb, &guid, &[vr::DELTA_F], vr::R);
+        (r_fmu, stats) = fmu_run(&cb, &guid, &[vr::DELTA_F], vr::R, None);
         let t1 = cpu_seconds();
         r_rk4 = rk4_run(rk4_h);
         let t2 = cpu_seconds();
-        (r_dt, stats_dt) = fmu_run(&cb, &guid_dt, &[dt::vr::DELTA_FL, dt::vr::DELTA_FR], dt::vr::R);
+        (r_dt, stats_dt) = fmu_run(&cb, &guid_dt, &[dt::vr::DELTA_FL, dt::vr::DELTA_FR], dt::vr::R, None);
         let t3 = cpu_seconds();
+        (_, stats_loose) = fmu_run(&cb, &guid, &[vr::DELTA_F], vr::R, Some(1e-4));
+        let t4 = cpu_seconds();
+        t_loose.push(t4 - t3);
         t_fmu.push(t1 - t0);
         t_rk4.push(t2 - t1);
         t_dt.push(t3 - t2);
     }
-    let (a, b, d) = (median(t_fmu), median(t_rk4), median(t_dt));
+    let (a, b, d, l) = (median(t_fmu), median(t_rk4), median(t_dt), median(t_loose));
     println!("sine steer 10 s @ 10 ms, median of {reps} (CPU):");
     println!("  FMU via C ABI (RODAS4, rtol 1e-6): {:8.3} ms   final r = {r_fmu:.9}", a * 1e3);
     println!("  explicit RK4, fixed h = {} ms:     {:8.3} ms   final r = {r_rk4:.9}", rk4_h * 1e3, b * 1e3);
     println!("  ratio FMU / RK4 = {:.2}", a / b);
     println!("  DoubleTrack.fmu, same steer on both front wheels: {:8.3} ms   final r = {r_dt:.9}", d * 1e3);
-    for (name, s) in [("SingleTrack", stats), ("DoubleTrack", stats_dt)] {
+    println!("  SingleTrack.fmu at tolerance 1e-4 (about one step per communication step): {:8.3} ms", l * 1e3);
+    for (name, s) in [("SingleTrack", stats), ("DoubleTrack", stats_dt), ("SingleTrack at 1e-4", stats_loose)] {
         println!(
             "  {name} work: {} steps, {} rejected, {} RHS, {} Jacobians, {} LU",
             s.steps, s.rejected, s.rhs_evals, s.jac_evals, s.lu

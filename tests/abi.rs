@@ -235,7 +235,7 @@ fn functions_of_the_other_interface_and_cancel_step_are_refused_with_a_message()
     let host = Host::new();
     let c = ready(&host);
     // Model-exchange functions on a co-simulation instance.
-    assert_eq!(unsafe { fmi2SetTime(c, 0.0) }, 3);
+    assert_eq!(fmi2SetTime(c, 0.0), 3);
     assert!(host.last().contains("fmi2SetTime"), "{}", host.last());
     let mut x = [0.0; 8];
     assert_eq!(unsafe { fmi2GetContinuousStates(c, x.as_mut_ptr(), 8) }, 3);

@@ -186,7 +186,7 @@ fn bad_blobs_are_refused_with_a_message_and_the_instance_stays_usable() {
 fn model_exchange_state_restores_states_time_and_mode() {
     let host = Host::new();
     let c = host.ready(ME, &[], None);
-    assert_eq!(unsafe { fmi2SetTime(c, 1.5) }, 0);
+    assert_eq!(fmi2SetTime(c, 1.5), 0);
     let x = [19.0, 0.2, 0.1, 58.0, 57.0, 3.0, 4.0, 0.5];
     assert_eq!(unsafe { fmi2SetContinuousStates(c, x.as_ptr(), 8) }, 0);
     let mut s: Fmi2FmuState = std::ptr::null_mut();
