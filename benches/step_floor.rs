@@ -1,0 +1,184 @@
+//! How many RODAS4 steps per 10 ms communication step the accuracy bound of the
+//! reference tests needs, and why: the evidence behind the cost section of the README.
+//!
+//! Each manoeuvre of tests/maneuvers.py (and the 10 s, 2 deg sine steer of
+//! `benches/sine_steer.rs`) is integrated with its inputs held per communication step by
+//! (a) RODAS4 at the FMU's default tolerance and error weights, and (b) RODAS4 at a fixed
+//! 1, 2, 3 or 4 equal steps per communication step, and compared at the communication
+//! points with a reference (the same RODAS4 at rtol 1e-12; its distance to rtol 1e-11 is
+//! printed as its own error). The error measure is that of tests/test_reference.py:
+//! max |error| / max(range, floor) over all signals, range taken over the samples
+//! including t = 0, and the bound at the default tolerance is 1e-4.
+//!
+//! It also prints RODAS4's stability function R(z) against exp(z) at z = h lambda of the
+//! wheel-slip mode: at h = 10 ms and 20 m/s straight, z is about -9.2, where R(z) = 0.12
+//! while exp(z) = 1.1e-4, so a step across the transient that a held input's jump starts
+//! keeps 12 % of it instead of 0.01 %.
+//!
+//! Run: `cargo bench --bench step_floor`.
+
+use nalgebra::{SMatrix, SVector};
+use vehicle_fmu::integrator::{OdeSystem, Rodas4};
+use vehicle_fmu::models::single_track::{System, NOMINALS, RTOL_WEIGHTS};
+use vehicle_fmu::physics::single_track::{self as st, initial_state, Inputs, Params, N};
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+const DT: f64 = 0.01;
+
+struct Manoeuvre {
+    name: &'static str,
+    t_end: f64,
+    v0: f64,
+    u: fn(f64) -> Inputs,
+}
+
+/// `before` until `t_step`, then `after`, for the input held from `t` on.
+fn step(t: f64, t_step: f64, before: f64, after: f64) -> f64 {
+    if t >= t_step - 1e-9 {
+        after
+    } else {
+        before
+    }
+}
+
+fn held(delta_f: f64) -> Inputs {
+    Inputs { delta_f, mu: 1.0, ..Default::default() }
+}
+
+/// tests/maneuvers.py, and the benchmark's sine steer.
+fn manoeuvres() -> Vec<Manoeuvre> {
+    use std::f64::consts::PI;
+    vec![
+        Manoeuvre { name: "step_steer", t_end: 4.0, v0: 20.0, u: |t| held(step(t, 0.5, 0.0, 2.0 * DEG)) },
+        Manoeuvre { name: "sine_steer", t_end: 4.0, v0: 20.0, u: |t| held(3.0 * DEG * (PI * t).sin()) },
+        Manoeuvre {
+            name: "brake_in_turn",
+            t_end: 3.0,
+            v0: 20.0,
+            u: |t| Inputs { tau_brake_f: step(t, 1.0, 0.0, 1200.0), tau_brake_r: step(t, 1.0, 0.0, 800.0), ..held(2.0 * DEG) },
+        },
+        Manoeuvre { name: "rear_drive_accel", t_end: 4.0, v0: 10.0, u: |t| Inputs { tau_drive_r: step(t, 0.5, 0.0, 1000.0), ..held(1.0 * DEG) } },
+        Manoeuvre {
+            name: "rear_steer",
+            t_end: 4.0,
+            v0: 20.0,
+            u: |t| Inputs { delta_r: step(t, 0.5, 0.0, -1.0 * DEG) + step(t, 2.5, 0.0, 2.0 * DEG), ..held(step(t, 0.5, 0.0, 2.0 * DEG)) },
+        },
+        Manoeuvre { name: "mu_drop", t_end: 3.0, v0: 20.0, u: |t| Inputs { mu: step(t, 1.0, 1.0, 0.5), ..held(3.0 * DEG) } },
+        Manoeuvre { name: "bench 10 s sine", t_end: 10.0, v0: 20.0, u: |t| held(2.0 * DEG * (PI * t).sin()) },
+    ]
+}
+
+/// The compared signals: states and diagnostics, with the floors of tests/conftest.py.
+const NS: usize = 18;
+const FLOORS: [f64; NS] = [0.1, 0.01, 1e-3, 0.1, 0.1, 0.1, 0.1, 1e-3, 0.01, 0.01, 1e-3, 1e-3, 1e-4, 1e-4, 10.0, 10.0, 10.0, 10.0];
+const NAMES: [&str; NS] =
+    ["v_x", "v_y", "r", "omega_f", "omega_r", "x", "y", "psi", "a_x", "a_y", "alpha_f", "alpha_r", "lambda_f", "lambda_r", "F_x_f", "F_y_f", "F_x_r", "F_y_r"];
+
+fn signals(p: &Params, u: &Inputs, x: &SVector<f64, N>) -> [f64; NS] {
+    let xa: [f64; N] = (*x).into();
+    let (_, d) = st::rhs(p, u, &xa);
+    let mut s = [0.0; NS];
+    s[..N].copy_from_slice(&xa);
+    s[N..].copy_from_slice(&[d.a_x, d.a_y, d.alpha_f, d.alpha_r, d.lambda_f, d.lambda_r, d.f_x_f, d.f_y_f, d.f_x_r, d.f_y_r]);
+    s
+}
+
+/// The FMU's integrator settings at relative tolerance `rtol`.
+fn integrator(rtol: f64) -> Rodas4<N> {
+    Rodas4 { rtol, atol: SVector::from(NOMINALS) * rtol, rtol_weight: SVector::from(RTOL_WEIGHTS), ..Default::default() }
+}
+
+/// Signals at t = 0 and after every communication step, integrated by `ig` under error
+/// control (`fixed` = 0) or in `fixed` equal steps per communication step.
+fn run(m: &Manoeuvre, ig: &mut Rodas4<N>, fixed: usize) -> Vec<[f64; NS]> {
+    let p = Params::default();
+    let mut x = SVector::from(initial_state(&p, &(m.u)(0.0), m.v0, 0.0, 0.0, [0.0; 3]));
+    let n = (m.t_end / DT).round() as usize;
+    let mut out = vec![signals(&p, &(m.u)(0.0), &x)];
+    for k in 0..n {
+        let (t0, t1) = (k as f64 * DT, (k + 1) as f64 * DT);
+        let sys = System { p, u: (m.u)(t0) };
+        if fixed == 0 {
+            ig.integrate(&sys, &mut x, t0, t1).unwrap();
+        } else {
+            let h = DT / fixed as f64;
+            for i in 0..fixed {
+                // A tolerance that accepts every step, and the step proposed whole.
+                ig.h = h * (1.0 + 1e-9);
+                let end = if i + 1 == fixed { t1 } else { t0 + (i + 1) as f64 * h };
+                ig.integrate(&sys, &mut x, t0 + i as f64 * h, end).unwrap();
+            }
+        }
+        out.push(signals(&p, &sys.u, &x));
+    }
+    out
+}
+
+/// Worst error over the signals as tests/test_reference.py measures it, and its signal.
+fn worst(reference: &[[f64; NS]], got: &[[f64; NS]]) -> (f64, &'static str) {
+    let mut w = (0.0, "");
+    for j in 0..NS {
+        let (lo, hi) = reference.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), s| (l.min(s[j]), h.max(s[j])));
+        let err = reference.iter().zip(got).fold(0.0f64, |e, (r, g)| e.max((r[j] - g[j]).abs()));
+        let rel = err / (hi - lo).max(FLOORS[j]);
+        if rel > w.0 {
+            w = (rel, NAMES[j]);
+        }
+    }
+    w
+}
+
+/// y' = lambda y, for the stability function.
+struct Scalar(f64);
+impl OdeSystem<1> for Scalar {
+    fn rhs(&self, _t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
+        y * self.0
+    }
+    fn jacobian(&self, _t: f64, y: &SVector<f64, 1>) -> (SVector<f64, 1>, SMatrix<f64, 1, 1>) {
+        (y * self.0, SMatrix::<f64, 1, 1>::new(self.0))
+    }
+}
+
+fn main() {
+    // The wheel-slip eigenvalues at 20 m/s, straight and in a steady 3 deg turn (the
+    // traction ellipse lowers the longitudinal slip stiffness under side slip).
+    let p = Params::default();
+    let mut zs = vec![-1.0, -2.0, -4.0];
+    for delta in [0.0, 3.0 * DEG] {
+        let u = held(delta);
+        let mut x = SVector::from(initial_state(&p, &u, 20.0, 0.0, 0.0, [0.0; 3]));
+        integrator(1e-10).integrate(&System { p, u }, &mut x, 0.0, 2.0).unwrap();
+        let (_, j) = System { p, u }.jacobian(&x);
+        let mut ev: Vec<f64> = j.fixed_view::<5, 5>(0, 0).into_owned().complex_eigenvalues().iter().map(|c| c.re).collect();
+        ev.sort_by(f64::total_cmp);
+        println!("wheel-slip eigenvalues at 20 m/s, steer {:.0} deg: {:.0}, {:.0} 1/s", delta / DEG, ev[0], ev[1]);
+        zs.push(ev[0] * DT);
+    }
+    zs.push(-20.0);
+    println!("RODAS4 stability function (one step of y' = lambda y), z = h lambda:");
+    for z in zs {
+        let mut ig = Rodas4::<1> { rtol: 1e9, atol: SVector::repeat(1e9), h: 1.0, ..Default::default() };
+        let mut y = SVector::<f64, 1>::new(1.0);
+        ig.integrate(&Scalar(z), &mut y, 0.0, 1.0).unwrap();
+        println!("  z = {z:6.2}: R(z) = {:9.3e}   exp(z) = {:9.3e}", y[0], z.exp());
+    }
+    println!("worst error / max(range, floor), bound 1e-4 at the default tolerance:");
+    for m in manoeuvres() {
+        let reference = run(&m, &mut integrator(1e-12), 0);
+        let (self_err, _) = worst(&reference, &run(&m, &mut integrator(1e-11), 0));
+        print!("  {:16} reference {self_err:7.1e} | tolerance", m.name);
+        for rtol in [1e-6, 1e-5, 1e-4] {
+            let mut ig = integrator(rtol);
+            let (e, s) = worst(&reference, &run(&m, &mut ig, 0));
+            let per = (ig.stats.steps + ig.stats.rejected) as f64 / (m.t_end / DT);
+            print!(" {rtol:.0e}: {e:7.1e} {s:8} ({per:.1} steps)");
+        }
+        print!(" | fixed");
+        for k in 1..=4 {
+            let (e, _) = worst(&reference, &run(&m, &mut integrator(1e9), k));
+            print!("  {k}: {e:7.1e}");
+        }
+        println!();
+    }
+}
