@@ -20,7 +20,15 @@
 use nalgebra::{SMatrix, SVector};
 use vehicle_fmu::integrator::{OdeSystem, Rodas4};
 use vehicle_fmu::models::single_track::{System, NOMINALS, RTOL_WEIGHTS};
-use vehicle_fmu::physics::single_track::{self as st, initial_state, Inputs, Params, N};
+use num_dual::Dual64;
+use vehicle_fmu::physics::single_track::{self as st, initial_state, s, Inputs, Params, N};
+
+fn cpu_seconds() -> f64 {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec.
+    unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const DT: f64 = 0.01;
@@ -154,6 +162,20 @@ fn main() {
         ev.sort_by(f64::total_cmp);
         println!("wheel-slip eigenvalues at 20 m/s, steer {:.0} deg: {:.0}, {:.0} 1/s", delta / DEG, ev[0], ev[1]);
         zs.push(ev[0] * DT);
+        if delta == 0.0 {
+            // dF_x_f / domega_f, exactly by a dual number.
+            let xd: [Dual64; N] = std::array::from_fn(|i| Dual64::new(x[i], if i == s::OMEGA_F { 1.0 } else { 0.0 }));
+            let (_, d) = st::rhs(&p, &u.lift::<Dual64>(), &xd);
+            println!("dF_x_f/domega_f at 20 m/s straight: {:.0} N per rad/s", d.f_x_f.eps);
+            // What following the transient exactly would cost: exp(h J) of the 8x8 Jacobian.
+            let hj = j * DT;
+            let reps = 2000;
+            let t0 = cpu_seconds();
+            for _ in 0..reps {
+                std::hint::black_box(std::hint::black_box(hj).exp());
+            }
+            println!("matrix exponential of the 8x8 h J (nalgebra): {:.1} us each", (cpu_seconds() - t0) / reps as f64 * 1e6);
+        }
     }
     zs.push(-20.0);
     println!("RODAS4 stability function (one step of y' = lambda y), z = h lambda:");
