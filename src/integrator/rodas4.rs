@@ -278,8 +278,11 @@ impl<const N: usize> Rodas4<N> {
                 // only the remainder of the interval.
                 let mut h_next = (h_step / fac).min(self.h_max);
                 // What the first step of the next call may be: this proposal, before the
-                // no-growth rule below (which would only ever let it shrink).
-                h_first.get_or_insert(h_next);
+                // no-growth rule below (which would only ever let it shrink), and not
+                // below the full-size proposal when this step was only the remainder of
+                // the interval (a tiny communication step must not shrink the next one's
+                // first step).
+                h_first.get_or_insert(if last { h.max(h_next).min(self.h_max) } else { h_next });
                 // As rodas.f: right after a rejection the step does not grow.
                 if after_rejection {
                     h_next = h_next.min(h_step);
@@ -449,6 +452,35 @@ mod tests {
         assert!(with.rhs_evals < without.rhs_evals, "{with:?} vs {without:?}");
         // Both meet the tolerance: a small multiple of rtol times the jump size.
         assert!(err < 2e-6 && err_without < 2e-6, "{err:e}, {err_without:e}");
+    }
+
+    #[test]
+    fn a_tiny_call_does_not_shrink_the_first_step_of_the_next() {
+        // A master's tiny communication step (2e-15 s, then 1e-9 s) between 10 ms steps:
+        // the first-step proposal keeps the size the last full step proposed, so the next
+        // 10 ms call neither fails nor takes more steps than without the tiny ones.
+        let run = |tiny: &[f64]| {
+            let mut ig = Rodas4::<1> { rtol: 1e-6, atol: SVector::repeat(1e-6), ..Default::default() };
+            let mut y = SVector::<f64, 1>::new(0.0);
+            let mut t = 0.0;
+            for k in 0..100 {
+                let sys = Held((0.2 * k as f64).sin());
+                if k == 50 {
+                    for &dt in tiny {
+                        ig.integrate(&sys, &mut y, t, t + dt).unwrap();
+                        t += dt;
+                    }
+                }
+                ig.integrate(&sys, &mut y, t, t + 0.01).unwrap();
+                t += 0.01;
+            }
+            ig.stats
+        };
+        let plain = run(&[]);
+        let with_tiny = run(&[2e-15, 1e-9]);
+        // The tiny calls themselves take one step each.
+        assert_eq!(with_tiny.steps, plain.steps + 2, "{with_tiny:?} vs {plain:?}");
+        assert_eq!(with_tiny.rejected, plain.rejected, "{with_tiny:?} vs {plain:?}");
     }
 
     /// y' = A y + b(t) with b polynomial in t: exercises the time nodes and f_t terms.
