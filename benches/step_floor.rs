@@ -188,6 +188,8 @@ fn main() {
     println!("worst error / max(range, floor), bound 1e-4 at the default tolerance:");
     for m in manoeuvres() {
         let reference = run(&m, &mut integrator(1e-12), 0);
+        let fx = reference.iter().map(|s| s[14]);
+        let fx_range = fx.clone().fold(f64::NEG_INFINITY, f64::max) - fx.fold(f64::INFINITY, f64::min);
         let (self_err, _) = worst(&reference, &run(&m, &mut integrator(1e-11), 0));
         print!("  {:16} reference {self_err:7.1e} | tolerance", m.name);
         for rtol in [1e-6, 1e-5, 1e-4] {
@@ -201,6 +203,6 @@ fn main() {
             let (e, _) = worst(&reference, &run(&m, &mut integrator(1e9), k));
             print!("  {k}: {e:7.1e}");
         }
-        println!();
+        println!(" | F_x_f range {fx_range:.0} N");
     }
 }
