@@ -662,8 +662,11 @@ mod tests {
             assert!(r.abs() <= 1e-14 * m_norm * norm(&a0), "row {i}: residual {r:e}");
             assert!(dr.abs() <= 1e-14 * m_norm * (norm(&da) + norm(&a0)), "row {i}: derivative residual {dr:e}");
         }
-        // f64 gives the dual's real part, bit for bit (the same operations on it).
-        assert_eq!(solve5(m, b).unwrap(), a0);
+        // f64 gives the dual's real part to rounding (dual division rounds differently).
+        let a64 = solve5(m, b).unwrap();
+        for i in 0..5 {
+            assert!((a64[i] - a0[i]).abs() <= 4.0 * f64::EPSILON * norm(&a0), "{a64:?} vs {a0:?}");
+        }
     }
 
     #[test]
