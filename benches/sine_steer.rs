@@ -37,15 +37,15 @@ fn steer(t: f64) -> f64 {
 /// reference `r_vr`) and the integrator's work.
 fn fmu_run(cb: &Fmi2CallbackFunctions, guid: &CString, steer_vrs: &[u32], r_vr: u32, tolerance: Option<f64>) -> (f64, Stats) {
     let c = unsafe { fmi2Instantiate(c"bench".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), cb, 0, 0) };
-    fmi2SetupExperiment(c, tolerance.is_some() as i32, tolerance.unwrap_or(0.0), 0.0, 0, 0.0);
-    fmi2EnterInitializationMode(c);
-    fmi2ExitInitializationMode(c);
+    unsafe { fmi2SetupExperiment(c, tolerance.is_some() as i32, tolerance.unwrap_or(0.0), 0.0, 0, 0.0) };
+    unsafe { fmi2EnterInitializationMode(c) };
+    unsafe { fmi2ExitInitializationMode(c) };
     let mut r = 0.0;
     for k in 0..1000 {
         let t = k as f64 * 0.01;
         let d = [steer(t); 2];
         unsafe { fmi2SetReal(c, steer_vrs.as_ptr(), steer_vrs.len(), d.as_ptr()) };
-        assert_eq!(fmi2DoStep(c, t, 0.01, 1), 0);
+        assert_eq!(unsafe { fmi2DoStep(c, t, 0.01, 1) }, 0);
         unsafe { fmi2GetReal(c, &r_vr, 1, &mut r) };
     }
     // SAFETY: the component is this library's `Instance`, alive until freed below.

@@ -57,9 +57,9 @@ fn guid() -> std::ffi::CString {
 fn ready(host: &Host) -> Fmi2Component {
     let c = host.instantiate(&guid());
     assert!(!c.is_null());
-    assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
-    assert_eq!(fmi2EnterInitializationMode(c), 0);
-    assert_eq!(fmi2ExitInitializationMode(c), 0);
+    assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, 0);
+    assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0);
     c
 }
 
@@ -107,16 +107,16 @@ fn instantiate_refuses_a_wrong_guid_a_null_logger_and_a_bad_fmu_type() {
 fn illegal_call_sequence_is_refused_with_a_message_and_no_harm() {
     let host = Host::new();
     let c = host.instantiate(&guid());
-    assert_eq!(fmi2DoStep(c, 0.0, 0.01, 1), 3);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.01, 1) }, 3);
     assert!(host.last().contains("fmi2DoStep") && host.last().contains("Illegal call sequence"), "{}", host.last());
     let mut v = 0.0;
     assert_eq!(unsafe { fmi2GetReal(c, &vr::V, 1, &mut v) }, 3);
     assert!(host.last().contains("Illegal call sequence"));
     // The instance carries on normally afterwards.
-    assert_eq!(fmi2EnterInitializationMode(c), 0);
-    assert_eq!(fmi2ExitInitializationMode(c), 0);
-    assert_eq!(fmi2DoStep(c, 0.0, 0.01, 1), 0);
-    assert_eq!(fmi2EnterInitializationMode(c), 3);
+    assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.01, 1) }, 0);
+    assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 3);
     unsafe { fmi2FreeInstance(c) };
 }
 
@@ -124,7 +124,7 @@ fn illegal_call_sequence_is_refused_with_a_message_and_no_harm() {
 fn bad_input_is_an_error_that_names_the_culprit_and_loses_nothing() {
     let host = Host::new();
     let c = ready(&host);
-    assert_eq!(fmi2DoStep(c, 0.0, 0.01, 1), 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.01, 1) }, 0);
     let before = get(c, vr::R);
     let delta = 0.01;
     assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &delta) }, 0);
@@ -149,14 +149,14 @@ fn bad_input_is_an_error_that_names_the_culprit_and_loses_nothing() {
     assert_eq!(unsafe { fmi2GetReal(c, ptr::null(), 3, out.as_mut_ptr()) }, 3);
     assert!(host.last().contains("NULL"), "{}", host.last());
     assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, ptr::null()) }, 3);
-    assert_eq!(fmi2DoStep(ptr::null_mut(), 0.0, 0.01, 1), 3);
+    assert_eq!(unsafe { fmi2DoStep(ptr::null_mut(), 0.0, 0.01, 1) }, 3);
     assert_eq!(unsafe { fmi2GetReal(ptr::null_mut(), &vr::V, 1, out.as_mut_ptr()) }, 3);
     // Negative, zero and NaN step sizes, and a wrong communication point.
     for h in [-0.01, 0.0, f64::NAN] {
-        assert_eq!(fmi2DoStep(c, 0.01, h, 1), 3);
+        assert_eq!(unsafe { fmi2DoStep(c, 0.01, h, 1) }, 3);
         assert!(host.last().contains("communicationStepSize"), "{}", host.last());
     }
-    assert_eq!(fmi2DoStep(c, 0.5, 0.01, 1), 3);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.5, 0.01, 1) }, 3);
     assert!(host.last().contains("currentCommunicationPoint"), "{}", host.last());
     // Setting a fixed parameter after initialization.
     let m = 1500.0;
@@ -165,7 +165,7 @@ fn bad_input_is_an_error_that_names_the_culprit_and_loses_nothing() {
     // Nothing was lost: the state continues from where it was, with delta_f = 0.01.
     assert_eq!(get(c, vr::R), before);
     assert_eq!(get(c, vr::DELTA_F), delta);
-    assert_eq!(fmi2DoStep(c, 0.01, 0.01, 1), 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.01, 0.01, 1) }, 0);
     assert!(get(c, vr::R) > before);
     unsafe { fmi2FreeInstance(c) };
 }
@@ -176,8 +176,8 @@ fn invalid_parameters_fail_exit_initialization_naming_them() {
         let host = Host::new();
         let c = host.instantiate(&guid());
         assert_eq!(unsafe { fmi2SetReal(c, &r, 1, &val) }, 0, "{name}");
-        assert_eq!(fmi2EnterInitializationMode(c), 0);
-        assert_eq!(fmi2ExitInitializationMode(c), 3, "{name}");
+        assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
+        assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 3, "{name}");
         let msg = host.last();
         assert!(msg.contains(name) && msg.contains(&format!("{val}")), "{name}: {msg}");
         unsafe { fmi2FreeInstance(c) };
@@ -199,8 +199,8 @@ fn instances_are_independent() {
     assert_eq!(unsafe { fmi2SetReal(a, &vr::DELTA_F, 1, &d) }, 0);
     for k in 0..50 {
         let t = k as f64 * 0.01;
-        assert_eq!(fmi2DoStep(a, t, 0.01, 1), 0);
-        assert_eq!(fmi2DoStep(b, t, 0.01, 1), 0);
+        assert_eq!(unsafe { fmi2DoStep(a, t, 0.01, 1) }, 0);
+        assert_eq!(unsafe { fmi2DoStep(b, t, 0.01, 1) }, 0);
     }
     assert!(get(a, vr::R) > 0.1);
     assert_eq!(get(b, vr::R), 0.0);
@@ -217,11 +217,11 @@ fn debug_logging_filters_by_category() {
     let cat = [c"logStep".as_ptr()];
     assert_eq!(unsafe { fmi2SetDebugLogging(c, 1, 1, cat.as_ptr()) }, 0);
     let n = host.log.len();
-    assert_eq!(fmi2DoStep(c, 0.0, 0.01, 1), 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.01, 1) }, 0);
     assert_eq!(host.log.len(), n + 1);
     assert_eq!(host.log[n].1, "logStep");
     assert_eq!(unsafe { fmi2SetDebugLogging(c, 0, 1, cat.as_ptr()) }, 0);
-    assert_eq!(fmi2DoStep(c, 0.01, 0.01, 1), 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.01, 0.01, 1) }, 0);
     assert_eq!(host.log.len(), n + 1);
     let unknown = [c"logNoSuchThing".as_ptr()];
     assert_eq!(unsafe { fmi2SetDebugLogging(c, 1, 1, unknown.as_ptr()) }, 3);
@@ -235,7 +235,7 @@ fn functions_of_the_other_interface_and_cancel_step_are_refused_with_a_message()
     let host = Host::new();
     let c = ready(&host);
     // Model-exchange functions on a co-simulation instance.
-    assert_eq!(fmi2SetTime(c, 0.0), 3);
+    assert_eq!(unsafe { fmi2SetTime(c, 0.0) }, 3);
     assert!(host.last().contains("fmi2SetTime"), "{}", host.last());
     let mut x = [0.0; 8];
     assert_eq!(unsafe { fmi2GetContinuousStates(c, x.as_mut_ptr(), 8) }, 3);
@@ -243,13 +243,13 @@ fn functions_of_the_other_interface_and_cancel_step_are_refused_with_a_message()
     assert_eq!(unsafe { fmi2GetNominalsOfContinuousStates(c, x.as_mut_ptr(), 8) }, 3);
     // fmi2CancelStep is legal only in stepInProgress, which a synchronous fmi2DoStep
     // never leaves the instance in: refused, logged, and the instance carries on.
-    assert_eq!(fmi2CancelStep(c), 3);
+    assert_eq!(unsafe { fmi2CancelStep(c) }, 3);
     assert!(host.last().contains("fmi2CancelStep") && host.last().contains("Illegal call sequence"), "{}", host.last());
-    assert_eq!(fmi2DoStep(c, 0.0, 0.01, 1), 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.01, 1) }, 0);
     let mut st = 0;
     assert_eq!(unsafe { fmi2GetStatus(c, 0, &mut st) }, 3);
     assert!(host.last().contains("fmi2GetStatus"), "{}", host.last());
-    assert_eq!(fmi2DoStep(c, 0.01, 0.01, 1), 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.01, 0.01, 1) }, 0);
     unsafe { fmi2FreeInstance(c) };
 }
 
@@ -258,14 +258,14 @@ fn reset_returns_to_the_instantiated_state_with_start_values() {
     // A fresh run, and the same run after another run with other inputs, parameters,
     // tolerance, logging and an input derivative, then fmi2Reset: bit-identical.
     let run = |host: &Host, c: Fmi2Component| -> Vec<f64> {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
-        assert_eq!(fmi2EnterInitializationMode(c), 0);
-        assert_eq!(fmi2ExitInitializationMode(c), 0);
+        assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, 0);
+        assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
+        assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0);
         let d = 0.02;
         assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &d) }, 0, "{}", host.last());
         let mut out = Vec::new();
         for k in 0..100 {
-            assert_eq!(fmi2DoStep(c, k as f64 * 0.01, 0.01, 1), 0);
+            assert_eq!(unsafe { fmi2DoStep(c, k as f64 * 0.01, 0.01, 1) }, 0);
             out.extend([get(c, vr::R), get(c, vr::V), get(c, vr::Y), get(c, vr::OMEGA_F)]);
         }
         out
@@ -276,18 +276,18 @@ fn reset_returns_to_the_instantiated_state_with_start_values() {
     unsafe { fmi2FreeInstance(c) };
 
     let c = host.instantiate(&guid());
-    assert_eq!(fmi2SetupExperiment(c, 1, 1e-9, 0.0, 1, 5.0), 0);
+    assert_eq!(unsafe { fmi2SetupExperiment(c, 1, 1e-9, 0.0, 1, 5.0) }, 0);
     let (m, v0) = (1500.0, 15.0);
     assert_eq!(unsafe { fmi2SetReal(c, &vr::M, 1, &m) }, 0);
     assert_eq!(unsafe { fmi2SetReal(c, &vr::V, 1, &v0) }, 0);
     let cat = [c"logStep".as_ptr()];
     assert_eq!(unsafe { fmi2SetDebugLogging(c, 1, 1, cat.as_ptr()) }, 0);
-    assert_eq!(fmi2EnterInitializationMode(c), 0);
-    assert_eq!(fmi2ExitInitializationMode(c), 0);
+    assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0);
     let (order, slope) = (1, 0.3);
     assert_eq!(unsafe { fmi2SetRealInputDerivatives(c, &vr::DELTA_F, 1, &order, &slope) }, 0, "{}", host.last());
-    assert_eq!(fmi2DoStep(c, 0.0, 0.5, 1), 0);
-    assert_eq!(fmi2Reset(c), 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.5, 1) }, 0);
+    assert_eq!(unsafe { fmi2Reset(c) }, 0);
     assert_eq!(get_status_free(c), 3, "fmi2Reset leaves the instance in state instantiated");
     let n = host.log.len();
     let again = run(&host, c);

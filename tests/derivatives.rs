@@ -319,7 +319,7 @@ fn declared_initial_unknown_dependencies_cover_every_known_that_changes_them() {
         for &(r, v) in base.iter().chain(extra.iter()) {
             set(&host, c, r, v);
         }
-        assert_eq!(fmi2EnterInitializationMode(c), 0);
+        assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
         let v = get_all(c, &unk);
         unsafe { fmi2FreeInstance(c) };
         v
@@ -360,7 +360,7 @@ fn output_derivatives_are_the_time_derivatives_of_the_outputs() {
         let t = k as f64 * 0.01;
         set(&host, c, vr::DELTA_F, 0.02 + slope * t);
         assert_eq!(unsafe { fmi2SetRealInputDerivatives(c, &vr::DELTA_F, 1, &order, &slope) }, 0, "{}", host.last());
-        assert_eq!(fmi2DoStep(c, t, 0.01, 1), 0);
+        assert_eq!(unsafe { fmi2DoStep(c, t, 0.01, 1) }, 0);
     }
     let t0 = 0.5;
     let outs = outputs();
@@ -372,7 +372,7 @@ fn output_derivatives_are_the_time_derivatives_of_the_outputs() {
     assert_eq!(unsafe { fmi2GetFMUstate(c, &mut s) }, 0);
     let after = |h: f64| {
         assert_eq!(unsafe { fmi2SetFMUstate(c, s) }, 0);
-        assert_eq!(fmi2DoStep(c, t0, h, 1), 0);
+        assert_eq!(unsafe { fmi2DoStep(c, t0, h, 1) }, 0);
         get_all(c, &outs)
     };
     let h = 2e-4;
@@ -406,13 +406,13 @@ fn setting_an_input_ends_its_ramp() {
     let host = Host::new();
     let c = host.ready(CS, &[], None);
     assert_eq!(unsafe { fmi2SetRealInputDerivatives(c, &vr::DELTA_F, 1, &1, &0.1) }, 0, "{}", host.last());
-    assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.1, 1) }, 0);
     assert!((get(c, vr::DELTA_F) - 0.01).abs() < 1e-15);
     // Without a new value the ramp goes on.
-    assert_eq!(fmi2DoStep(c, 0.1, 0.1, 1), 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.1, 0.1, 1) }, 0);
     assert!((get(c, vr::DELTA_F) - 0.02).abs() < 1e-15);
     set(&host, c, vr::DELTA_F, 0.0);
-    assert_eq!(fmi2DoStep(c, 0.2, 0.1, 1), 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.2, 0.1, 1) }, 0);
     assert_eq!(get(c, vr::DELTA_F), 0.0);
     unsafe { fmi2FreeInstance(c) };
 }

@@ -23,7 +23,7 @@ fn drive(host: &Host, c: Fmi2Component, from: usize, to: usize) -> Vec<Vec<f64>>
         set(host, c, vr::TAU_BRAKE_F, if t >= 1.0 { 600.0 } else { 0.0 });
         let slope = 0.08 * (2.0 * t).cos();
         assert_eq!(unsafe { fmi2SetRealInputDerivatives(c, &vr::DELTA_F, 1, &1, &slope) }, 0, "{}", host.last());
-        assert_eq!(fmi2DoStep(c, t, DT, 1), 0, "{}", host.last());
+        assert_eq!(unsafe { fmi2DoStep(c, t, DT, 1) }, 0, "{}", host.last());
         trace.push(get_all(c, &outs));
     }
     trace
@@ -186,7 +186,7 @@ fn bad_blobs_are_refused_with_a_message_and_the_instance_stays_usable() {
 fn model_exchange_state_restores_states_time_and_mode() {
     let host = Host::new();
     let c = host.ready(ME, &[], None);
-    assert_eq!(fmi2SetTime(c, 1.5), 0);
+    assert_eq!(unsafe { fmi2SetTime(c, 1.5) }, 0);
     let x = [19.0, 0.2, 0.1, 58.0, 57.0, 3.0, 4.0, 0.5];
     assert_eq!(unsafe { fmi2SetContinuousStates(c, x.as_ptr(), 8) }, 0);
     let mut s: Fmi2FmuState = std::ptr::null_mut();
@@ -195,7 +195,7 @@ fn model_exchange_state_restores_states_time_and_mode() {
     assert_eq!(unsafe { fmi2GetDerivatives(c, d0.as_mut_ptr(), 8) }, 0);
     let y = [1.0; 8];
     assert_eq!(unsafe { fmi2SetContinuousStates(c, y.as_ptr(), 8) }, 0);
-    assert_eq!(fmi2EnterEventMode(c), 0);
+    assert_eq!(unsafe { fmi2EnterEventMode(c) }, 0);
     assert_eq!(unsafe { fmi2SetFMUstate(c, s) }, 0);
     // Back in continuous-time mode with the saved states.
     let mut got = [0.0; 8];

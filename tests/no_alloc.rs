@@ -51,16 +51,16 @@ fn stepping_and_model_exchange_evaluations_do_not_allocate() {
     COUNTED.with(|c| c.set(true));
     let guid = CString::new(md::GUID).unwrap();
     let c = unsafe { fmi2Instantiate(c"car".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0) };
-    assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
-    assert_eq!(fmi2EnterInitializationMode(c), 0);
-    assert_eq!(fmi2ExitInitializationMode(c), 0);
+    assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, 0);
+    assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0);
     let before = ALLOCS.load(Ordering::SeqCst);
     let mut r = 0.0;
     for k in 0..1000 {
         let t = k as f64 * 0.01;
         let delta = 0.03 * (3.0 * t).sin();
         assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &delta) }, 0);
-        assert_eq!(fmi2DoStep(c, t, 0.01, 1), 0);
+        assert_eq!(unsafe { fmi2DoStep(c, t, 0.01, 1) }, 0);
         assert_eq!(unsafe { fmi2GetReal(c, &vr::R, 1, &mut r) }, 0);
     }
     let after = ALLOCS.load(Ordering::SeqCst);
@@ -75,7 +75,7 @@ fn stepping_and_model_exchange_evaluations_do_not_allocate() {
         let slope = 0.09 * (3.0 * t).cos();
         assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &delta) }, 0);
         assert_eq!(unsafe { fmi2SetRealInputDerivatives(c, &vr::DELTA_F, 1, &1, &slope) }, 0);
-        assert_eq!(fmi2DoStep(c, t, 0.01, 1), 0);
+        assert_eq!(unsafe { fmi2DoStep(c, t, 0.01, 1) }, 0);
         assert_eq!(unsafe { fmi2GetReal(c, &vr::R, 1, &mut r) }, 0);
     }
     let after = ALLOCS.load(Ordering::SeqCst);
@@ -84,12 +84,12 @@ fn stepping_and_model_exchange_evaluations_do_not_allocate() {
 
     // Model exchange: what an integrator calls per step.
     let c = unsafe { fmi2Instantiate(c"car".as_ptr(), 0, guid.as_ptr(), std::ptr::null(), &cb, 0, 0) };
-    assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
-    assert_eq!(fmi2EnterInitializationMode(c), 0);
-    assert_eq!(fmi2ExitInitializationMode(c), 0);
+    assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, 0);
+    assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0);
     let mut info = Fmi2EventInfo::default();
     assert_eq!(unsafe { fmi2NewDiscreteStates(c, &mut info) }, 0);
-    assert_eq!(fmi2EnterContinuousTimeMode(c), 0);
+    assert_eq!(unsafe { fmi2EnterContinuousTimeMode(c) }, 0);
     let mut x = [0.0; 8];
     let mut dx = [0.0; 8];
     assert_eq!(unsafe { fmi2GetContinuousStates(c, x.as_mut_ptr(), 8) }, 0);
@@ -98,7 +98,7 @@ fn stepping_and_model_exchange_evaluations_do_not_allocate() {
     for k in 0..1000 {
         let t = k as f64 * 1e-3;
         let delta = 0.03 * (3.0 * t).sin();
-        assert_eq!(fmi2SetTime(c, t), 0);
+        assert_eq!(unsafe { fmi2SetTime(c, t) }, 0);
         assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &delta) }, 0);
         assert_eq!(unsafe { fmi2SetContinuousStates(c, x.as_ptr(), 8) }, 0);
         assert_eq!(unsafe { fmi2GetDerivatives(c, dx.as_mut_ptr(), 8) }, 0);

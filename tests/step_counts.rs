@@ -17,7 +17,7 @@ fn sine_steer_takes_few_rejected_steps() {
     for k in 0..1000 {
         let t = k as f64 * 0.01;
         set(&host, c, vr::DELTA_F, 2f64.to_radians() * (std::f64::consts::PI * t).sin());
-        assert_eq!(fmi2DoStep(c, t, 0.01, 1), 0, "{}", host.last());
+        assert_eq!(unsafe { fmi2DoStep(c, t, 0.01, 1) }, 0, "{}", host.last());
     }
     // SAFETY: the component is this library's `Instance`, alive until freed below.
     let s = unsafe { &*(c as *const Instance) }.stats();

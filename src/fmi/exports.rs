@@ -35,7 +35,10 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 
 /// Runs `body` on the instance behind `c` after the call-sequence check, inside a panic
 /// boundary. A panic makes the instance `fatal`: its invariants may be broken.
-fn boundary(c: Fmi2Component, f: Func, body: impl FnOnce(&mut Instance) -> FmiResult) -> Fmi2StatusC {
+///
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
+unsafe fn boundary(c: Fmi2Component, f: Func, body: impl FnOnce(&mut Instance) -> FmiResult) -> Fmi2StatusC {
     // SAFETY: the host passes the pointer fmi2Instantiate returned (or NULL, refused).
     if unsafe { instance(c) }.is_none() {
         return Status::Error as c_int;
@@ -189,8 +192,10 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
     }));
 }
 
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
 #[no_mangle]
-pub extern "C" fn fmi2SetupExperiment(
+pub unsafe extern "C" fn fmi2SetupExperiment(
     c: Fmi2Component,
     tolerance_defined: Fmi2Boolean,
     tolerance: f64,
@@ -205,23 +210,31 @@ pub extern "C" fn fmi2SetupExperiment(
     })
 }
 
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
 #[no_mangle]
-pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2StatusC {
     boundary(c, Func::EnterInitializationMode, |inst| inst.enter_initialization_mode())
 }
 
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
 #[no_mangle]
-pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2StatusC {
     boundary(c, Func::ExitInitializationMode, |inst| inst.exit_initialization_mode())
 }
 
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
 #[no_mangle]
-pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2StatusC {
     boundary(c, Func::Terminate, |inst| inst.terminate())
 }
 
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
 #[no_mangle]
-pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2StatusC {
     boundary(c, Func::Reset, |inst| inst.reset())
 }
 
@@ -348,13 +361,17 @@ pub unsafe extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueRef
 
 // ----- co-simulation -----------------------------------------------------------------
 
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
 #[no_mangle]
-pub extern "C" fn fmi2DoStep(c: Fmi2Component, current_communication_point: f64, communication_step_size: f64, _no_set_fmu_state_prior: Fmi2Boolean) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2DoStep(c: Fmi2Component, current_communication_point: f64, communication_step_size: f64, _no_set_fmu_state_prior: Fmi2Boolean) -> Fmi2StatusC {
     boundary(c, Func::DoStep, |inst| inst.do_step(current_communication_point, communication_step_size))
 }
 
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
 #[no_mangle]
-pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2StatusC {
     // fmi2DoStep always completes synchronously, so the state stepInProgress never
     // occurs and the call-sequence table refuses this call with a message.
     boundary(c, Func::CancelStep, |inst| inst.unsupported(Func::CancelStep, "fmi2DoStep never returns fmi2Pending"))
@@ -615,8 +632,10 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 
 // ----- model exchange ----------------------------------------------------------------
 
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
 #[no_mangle]
-pub extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2StatusC {
     boundary(c, Func::EnterEventMode, |inst| inst.enter_event_mode())
 }
 
@@ -631,8 +650,10 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut Fmi2
     })
 }
 
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
 #[no_mangle]
-pub extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2StatusC {
     boundary(c, Func::EnterContinuousTimeMode, |inst| inst.enter_continuous_time_mode())
 }
 
@@ -659,8 +680,10 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     })
 }
 
+/// # Safety
+/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
 #[no_mangle]
-pub extern "C" fn fmi2SetTime(c: Fmi2Component, time: f64) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, time: f64) -> Fmi2StatusC {
     boundary(c, Func::SetTime, |inst| inst.set_time(time))
 }
 

@@ -52,16 +52,16 @@ impl Host {
     pub fn ready(&self, kind: i32, start: &[(u32, f64)], tolerance: Option<f64>) -> Fmi2Component {
         let c = self.instantiate(kind);
         let (def, tol) = (tolerance.is_some() as i32, tolerance.unwrap_or(0.0));
-        assert_eq!(fmi2SetupExperiment(c, def, tol, 0.0, 0, 0.0), 0);
+        assert_eq!(unsafe { fmi2SetupExperiment(c, def, tol, 0.0, 0, 0.0) }, 0);
         for &(r, v) in start {
             set(self, c, r, v);
         }
-        assert_eq!(fmi2EnterInitializationMode(c), 0);
-        assert_eq!(fmi2ExitInitializationMode(c), 0, "{}", self.last());
+        assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
+        assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0, "{}", self.last());
         if kind == ME {
             let mut info = Fmi2EventInfo::default();
             assert_eq!(unsafe { fmi2NewDiscreteStates(c, &mut info) }, 0);
-            assert_eq!(fmi2EnterContinuousTimeMode(c), 0);
+            assert_eq!(unsafe { fmi2EnterContinuousTimeMode(c) }, 0);
         }
         c
     }
