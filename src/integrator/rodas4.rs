@@ -450,7 +450,9 @@ mod tests {
         assert!(without.rejected >= 200, "{without:?}");
         assert!(with.rejected * 5 < without.rejected, "{with:?} vs {without:?}");
         assert!(with.rhs_evals < without.rhs_evals, "{with:?} vs {without:?}");
-        // Both meet the tolerance: a small multiple of rtol times the jump size.
+        // Both meet the tolerance. The mode decays by exp(-10) per call, so local errors do
+        // not accumulate: the global error stays within one local tolerance,
+        // atol + rtol max|y| <= 1e-6 + 1e-6 * 1 (|y| <= max|u| <= 1).
         assert!(err < 2e-6 && err_without < 2e-6, "{err:e}, {err_without:e}");
     }
 
