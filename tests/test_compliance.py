@@ -1,18 +1,27 @@
-"""FMI 2.0 conformance of the archive, by fmpy and by the FMU Manipulation Toolbox."""
+"""FMI 2.0 conformance of both archives, by fmpy and by the FMU Manipulation Toolbox, and
+SingleTrack's interface (DoubleTrack's: test_double_track_compliance.py)."""
 
 import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 
-def test_fmpy_validate_fmu(fmu_path):
+ARCHIVES = pytest.mark.parametrize("archive", ["fmu_path", "dt_fmu_path"], ids=["SingleTrack", "DoubleTrack"])
+
+
+@ARCHIVES
+def test_fmpy_validate_fmu(request, archive):
     from fmpy.validation import validate_fmu
 
+    fmu_path = request.getfixturevalue(archive)
     problems = validate_fmu(str(fmu_path))
     assert problems == [], problems
 
 
-def test_fmutool_check(fmu_path):
+@ARCHIVES
+def test_fmutool_check(request, archive):
+    fmu_path = request.getfixturevalue(archive)
     exe = Path(sys.executable).parent / "fmutool"
     assert exe.is_file(), f"{exe} not found (fmu-manipulation-toolbox not installed?)"
     p = subprocess.run([str(exe), "-input", str(fmu_path), "-check"], capture_output=True, text=True, timeout=120)

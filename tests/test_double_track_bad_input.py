@@ -7,36 +7,9 @@ import math
 from ctypes import c_uint
 
 import pytest
-from fmpy.fmi1 import FMICallException
+from fmi_errors import Logged, expect_error
 
-FMI2_ERROR = 3
 DELTA = 0.02  # rad, the steer of the running instance
-
-
-class Logged:
-    def __init__(self):
-        self.records = []
-
-    def __call__(self, status, category, message):
-        self.records.append((status, category, message))
-
-    def errors(self):
-        return [m for s, _, m in self.records if s == FMI2_ERROR]
-
-
-def expect_error(log, fn, *args, contains=()):
-    """fn(*args) fails with fmi2Error and logs exactly one error message containing each
-    of `contains`."""
-    n = len(log.errors())
-    with pytest.raises(FMICallException) as exc:
-        fn(*args)
-    assert exc.value.status == FMI2_ERROR, exc.value
-    new = log.errors()[n:]
-    assert len(new) == 1, new
-    for s in contains:
-        assert s in new[0], new[0]
-    print(f"\n  {exc.value.function} -> {exc.value.status}: {new[0]}")
-    return new[0]
 
 
 @pytest.fixture

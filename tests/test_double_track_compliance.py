@@ -1,28 +1,7 @@
-"""DoubleTrack.fmu: FMI 2.0 conformance (fmpy, FMU Manipulation Toolbox) and the interface
-the other DoubleTrack tests rely on."""
-
-import subprocess
-import sys
-from pathlib import Path
+"""DoubleTrack.fmu: the interface the other DoubleTrack tests rely on (the archive checks
+by fmpy and the FMU Manipulation Toolbox run for both FMUs in test_compliance.py)."""
 
 import reference_double_track as dref
-
-
-def test_fmpy_validate_fmu(dt_fmu_path):
-    from fmpy.validation import validate_fmu
-
-    problems = validate_fmu(str(dt_fmu_path))
-    assert problems == [], problems
-
-
-def test_fmutool_check(dt_fmu_path):
-    exe = Path(sys.executable).parent / "fmutool"
-    assert exe.is_file(), f"{exe} not found (fmu-manipulation-toolbox not installed?)"
-    p = subprocess.run([str(exe), "-input", str(dt_fmu_path), "-check"], capture_output=True, text=True, timeout=120)
-    print(p.stdout[-2000:], p.stderr[-2000:])
-    assert p.returncode == 0, p.stdout + p.stderr
-    out = p.stdout + p.stderr
-    assert not [ln for ln in out.splitlines() if ln.lstrip().startswith(("ERROR", "CRITICAL"))], out
 
 
 def test_model_description(dt_model_description):
