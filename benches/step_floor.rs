@@ -10,6 +10,9 @@
 //! max |error| / max(range, floor) over all signals, range taken over the samples
 //! including t = 0, and the bound at the default tolerance is 1e-4.
 //!
+//! (c) The exponential Rosenbrock method exprb32 at 1 or 2 fixed steps per communication
+//! step, which follows a linear transient exactly, and the cost of one step of each method.
+//!
 //! It also prints RODAS4's stability function R(z) against exp(z) at z = h lambda of the
 //! wheel-slip mode: at h = 10 ms and 20 m/s straight, z is about -9.2, where R(z) = 0.12
 //! while exp(z) = 1.1e-4, so a step across the transient that a held input's jump starts
@@ -97,9 +100,64 @@ fn integrator(rtol: f64) -> Rodas4<N> {
     Rodas4 { rtol, atol: SVector::from(NOMINALS) * rtol, rtol_weight: SVector::from(RTOL_WEIGHTS), ..Default::default() }
 }
 
+/// `h phi_k(h J) w` for k = 1 or 3 (`phi_k(z) = (exp(z) - sum_{j<k} z^j/j!)/z^k`), from the
+/// exponential of the augmented matrix (Al-Mohy & Higham 2011, Thm 2.1):
+///
+/// ```text
+/// exp([[h J, w, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [0, 0, 0, 0]]) e_last = (phi_3(h J) w; ...)
+/// ```
+fn phi1_times(hj: &SMatrix<f64, N, N>, w: &SVector<f64, N>) -> SVector<f64, N> {
+    let mut a = SMatrix::<f64, { N + 1 }, { N + 1 }>::zeros();
+    a.fixed_view_mut::<N, N>(0, 0).copy_from(hj);
+    a.fixed_view_mut::<N, 1>(0, N).copy_from(w);
+    a.exp().fixed_view::<N, 1>(0, N).into_owned()
+}
+
+fn phi3_times(hj: &SMatrix<f64, N, N>, w: &SVector<f64, N>) -> SVector<f64, N> {
+    let mut a = SMatrix::<f64, { N + 3 }, { N + 3 }>::zeros();
+    a.fixed_view_mut::<N, N>(0, 0).copy_from(hj);
+    a.fixed_view_mut::<N, 1>(0, N).copy_from(w);
+    a[(N, N + 1)] = 1.0;
+    a[(N + 1, N + 2)] = 1.0;
+    a.exp().fixed_view::<N, 1>(0, N + 2).into_owned()
+}
+
+/// One step of the exponential Rosenbrock method exprb32 (Hochbruck, Ostermann &
+/// Schweitzer 2009), exact for a linear system with the exact Jacobian:
+///
+/// ```text
+/// U2      = u + h phi1(h J) f(u)
+/// u_{n+1} = U2 + 2 h phi3(h J) (f(U2) - f(u) - J (U2 - u))
+/// ```
+fn exprb32(sys: &System, x: &mut SVector<f64, N>, h: f64) {
+    let (f0, j) = sys.jacobian(x);
+    let hj = j * h;
+    let d1 = phi1_times(&hj, &(f0 * h));
+    let u2 = *x + d1;
+    let d2 = sys.rhs(&u2) - f0 - j * d1;
+    *x = u2 + phi3_times(&hj, &d2) * (2.0 * h);
+}
+
 /// Signals at t = 0 and after every communication step, integrated by `ig` under error
 /// control (`fixed` = 0) or in `fixed` equal steps per communication step.
 fn run(m: &Manoeuvre, ig: &mut Rodas4<N>, fixed: usize) -> Vec<[f64; NS]> {
+    run_with(m, |sys, x, t0, t1| {
+        if fixed == 0 {
+            ig.integrate(sys, x, t0, t1).unwrap();
+        } else {
+            let h = DT / fixed as f64;
+            for i in 0..fixed {
+                // A tolerance that accepts every step, and the step proposed whole.
+                ig.h = h * (1.0 + 1e-9);
+                let end = if i + 1 == fixed { t1 } else { t0 + (i + 1) as f64 * h };
+                ig.integrate(sys, x, t0 + i as f64 * h, end).unwrap();
+            }
+        }
+    })
+}
+
+/// Signals at t = 0 and after every communication step, `step(sys, x, t0, t1)` advancing.
+fn run_with(m: &Manoeuvre, mut step: impl FnMut(&System, &mut SVector<f64, N>, f64, f64)) -> Vec<[f64; NS]> {
     let p = Params::default();
     let mut x = SVector::from(initial_state(&p, &(m.u)(0.0), m.v0, 0.0, 0.0, [0.0; 3]));
     let n = (m.t_end / DT).round() as usize;
@@ -107,17 +165,7 @@ fn run(m: &Manoeuvre, ig: &mut Rodas4<N>, fixed: usize) -> Vec<[f64; NS]> {
     for k in 0..n {
         let (t0, t1) = (k as f64 * DT, (k + 1) as f64 * DT);
         let sys = System { p, u: (m.u)(t0) };
-        if fixed == 0 {
-            ig.integrate(&sys, &mut x, t0, t1).unwrap();
-        } else {
-            let h = DT / fixed as f64;
-            for i in 0..fixed {
-                // A tolerance that accepts every step, and the step proposed whole.
-                ig.h = h * (1.0 + 1e-9);
-                let end = if i + 1 == fixed { t1 } else { t0 + (i + 1) as f64 * h };
-                ig.integrate(&sys, &mut x, t0 + i as f64 * h, end).unwrap();
-            }
-        }
+        step(&sys, &mut x, t0, t1);
         out.push(signals(&p, &sys.u, &x));
     }
     out
@@ -185,6 +233,28 @@ fn main() {
         ig.integrate(&Scalar(z), &mut y, 0.0, 1.0).unwrap();
         println!("  z = {z:6.2}: R(z) = {:9.3e}   exp(z) = {:9.3e}", y[0], z.exp());
     }
+    {
+        let u = held(2.0 * DEG);
+        let sys = System { p, u };
+        let mut x = SVector::from(initial_state(&p, &u, 20.0, 0.0, 0.0, [0.0; 3]));
+        let reps = 2000;
+        let t0 = cpu_seconds();
+        for _ in 0..reps {
+            exprb32(&sys, &mut x, DT);
+        }
+        let t1 = cpu_seconds();
+        let mut ig = integrator(1e9);
+        for k in 0..reps {
+            ig.h = DT * (1.0 + 1e-9);
+            ig.integrate(&sys, &mut x, k as f64 * DT, (k + 1) as f64 * DT).unwrap();
+        }
+        let t2 = cpu_seconds();
+        println!(
+            "one 10 ms step: exprb32 (two nalgebra matrix exponentials) {:.1} us, RODAS4 {:.1} us",
+            (t1 - t0) / reps as f64 * 1e6,
+            (t2 - t1) / reps as f64 * 1e6
+        );
+    }
     println!("worst error / max(range, floor), bound 1e-4 at the default tolerance:");
     for m in manoeuvres() {
         let reference = run(&m, &mut integrator(1e-12), 0);
@@ -201,6 +271,11 @@ fn main() {
         print!(" | fixed");
         for k in 1..=4 {
             let (e, _) = worst(&reference, &run(&m, &mut integrator(1e9), k));
+            print!("  {k}: {e:7.1e}");
+        }
+        print!(" | exprb32");
+        for k in [1, 2] {
+            let (e, _) = worst(&reference, &run_with(&m, |sys, x, _, _| (0..k).for_each(|_| exprb32(sys, x, DT / k as f64))));
             print!("  {k}: {e:7.1e}");
         }
         println!(" | F_x_f range {fx_range:.0} N");
