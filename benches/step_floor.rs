@@ -11,7 +11,9 @@
 //! including t = 0, and the bound at the default tolerance is 1e-4.
 //!
 //! (c) The exponential Rosenbrock method exprb32 at 1 or 2 fixed steps per communication
-//! step, which follows a linear transient exactly, and the cost of one step of each method.
+//! step, which follows a linear transient exactly; (d) Cox & Matthews' ETDRK4 with only
+//! the wheel-speed rows of the Jacobian as its linear part, which needs scalar phi functions
+//! only; and the cost of one step of each method.
 //!
 //! It also prints RODAS4's stability function R(z) against exp(z) at z = h lambda of the
 //! wheel-slip mode: at h = 10 ms and 20 m/s straight, z is about -9.2, where R(z) = 0.12
@@ -138,6 +140,102 @@ fn exprb32(sys: &System, x: &mut SVector<f64, N>, h: f64) {
     *x = u2 + phi3_times(&hj, &d2) * (2.0 * h);
 }
 
+/// `phi_0(z) .. phi_5(z)`, `phi_{k+1}(z) = (phi_k(z) - 1/k!) / z`, by their series near 0.
+fn phis(z: f64) -> [f64; 6] {
+    let fact = |k: usize| (1..=k).map(|i| i as f64).product::<f64>();
+    let mut p = [0.0; 6];
+    if z.abs() < 1.0 {
+        for (k, pk) in p.iter_mut().enumerate() {
+            let (mut sum, mut term) = (0.0, 1.0 / fact(k));
+            for j in 0..25 {
+                sum += term;
+                term *= z / (j + k + 1) as f64;
+            }
+            *pk = sum;
+        }
+    } else {
+        p[0] = z.exp();
+        for k in 0..5 {
+            p[k + 1] = (p[k] - 1.0 / fact(k)) / z;
+        }
+    }
+    p
+}
+
+/// The linear part of an exponential Runge-Kutta method: `A` = the wheel-speed rows of the
+/// Jacobian (zero elsewhere). No wheel speed's derivative depends on the other wheel speed,
+/// so with the states ordered (others s, wheels w)
+///
+/// ```text
+/// A = [[0, 0], [B, diag(c)]],   phi_k(tau A) = [[I/k!, 0], [tau phi_{k+1}(tau c) B, phi_k(tau c)]]
+/// ```
+///
+/// (from `A^j = [[0, 0], [diag(c)^(j-1) B, diag(c)^j]]`): scalar phi functions only. The
+/// wheel-slip transient is then followed exactly; the rest of the system, non-stiff, is
+/// treated explicitly.
+struct WheelRows {
+    b: [SVector<f64, N>; 2],
+    c: [f64; 2],
+    /// phi_0..5 of (h/2) c_i and h c_i.
+    ph: [[[f64; 6]; 2]; 2],
+}
+
+const WHEELS: [usize; 2] = [s::OMEGA_F, s::OMEGA_R];
+
+impl WheelRows {
+    fn new(sys: &System, x: &SVector<f64, N>, h: f64) -> WheelRows {
+        let (_, j) = sys.jacobian(x);
+        let mut b = [SVector::zeros(); 2];
+        let mut c = [0.0; 2];
+        for (i, &w) in WHEELS.iter().enumerate() {
+            b[i] = j.row(w).transpose();
+            c[i] = b[i][w];
+            for &o in &WHEELS {
+                b[i][o] = 0.0;
+            }
+        }
+        let ph = [0.5 * h, h].map(|tau| c.map(|ci| phis(tau * ci)));
+        WheelRows { b, c, ph }
+    }
+    fn apply(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
+        let mut r = SVector::zeros();
+        for (i, &w) in WHEELS.iter().enumerate() {
+            r[w] = self.c[i] * v[w] + self.b[i].dot(v);
+        }
+        r
+    }
+    /// `phi_k(tau A) v` with tau = h/2 (`half`) or h.
+    fn phi(&self, k: usize, half: bool, tau: f64, v: &SVector<f64, N>) -> SVector<f64, N> {
+        let fact = [1.0, 1.0, 2.0, 6.0, 24.0];
+        let mut r = v / fact[k];
+        for (i, &w) in WHEELS.iter().enumerate() {
+            let ph = &self.ph[half as usize ^ 1][i];
+            r[w] = ph[k] * v[w] + ph[k + 1] * tau * self.b[i].dot(v);
+        }
+        r
+    }
+}
+
+/// One step of Cox & Matthews' ETDRK4 for `x' = A x + n(x)`, `n = f - A x`, with `A` the
+/// wheel rows ([`WheelRows`]); 4 evaluations of `f`.
+fn etdrk4(sys: &System, a: &WheelRows, x: &mut SVector<f64, N>, h: f64) {
+    let n = |y: &SVector<f64, N>| sys.rhs(y) - a.apply(y);
+    let u = *x;
+    let nu = n(&u);
+    // e^{tau A} y = y + tau phi_1(tau A) A y.
+    let half = |y: &SVector<f64, N>, w: &SVector<f64, N>| y + a.phi(1, true, h / 2.0, &(a.apply(y) + w)) * (h / 2.0);
+    let av = half(&u, &nu);
+    let na = n(&av);
+    let bv = half(&u, &na);
+    let nb = n(&bv);
+    let cv = half(&av, &(nb * 2.0 - nu));
+    let nc = n(&cv);
+    let p = |k: usize, v: &SVector<f64, N>| a.phi(k, false, h, v);
+    let (s1, s2, s3) = (nu, na + nb, nc);
+    let step = (p(1, &s1) - p(2, &s1) * 3.0 + p(3, &s1) * 4.0) + (p(2, &s2) - p(3, &s2) * 2.0) * 2.0 + (p(3, &s3) * 4.0 - p(2, &s3));
+    *x = u + p(1, &a.apply(&u)) * h + step * h;
+}
+
 /// Signals at t = 0 and after every communication step, integrated by `ig` under error
 /// control (`fixed` = 0) or in `fixed` equal steps per communication step.
 fn run(m: &Manoeuvre, ig: &mut Rodas4<N>, fixed: usize) -> Vec<[f64; NS]> {
@@ -249,10 +347,24 @@ fn main() {
             ig.integrate(&sys, &mut x, k as f64 * DT, (k + 1) as f64 * DT).unwrap();
         }
         let t2 = cpu_seconds();
+        for _ in 0..reps {
+            let a = WheelRows::new(&sys, &x, DT);
+            etdrk4(&sys, &a, &mut x, DT);
+        }
+        let t3 = cpu_seconds();
+        let a = WheelRows::new(&sys, &x, DT);
+        for _ in 0..reps {
+            etdrk4(&sys, &a, &mut x, DT);
+        }
+        let t4 = cpu_seconds();
+        let us = |dt: f64| dt / reps as f64 * 1e6;
         println!(
-            "one 10 ms step: exprb32 (two nalgebra matrix exponentials) {:.1} us, RODAS4 {:.1} us",
-            (t1 - t0) / reps as f64 * 1e6,
-            (t2 - t1) / reps as f64 * 1e6
+            "one 10 ms step: exprb32 (two nalgebra matrix exponentials) {:.1} us, RODAS4 {:.1} us, \
+             ETDRK4 with the wheel rows {:.1} us ({:.1} us when A is kept from an earlier step)",
+            us(t1 - t0),
+            us(t2 - t1),
+            us(t3 - t2),
+            us(t4 - t3)
         );
     }
     println!("worst error / max(range, floor), bound 1e-4 at the default tolerance:");
@@ -276,6 +388,15 @@ fn main() {
         print!(" | exprb32");
         for k in [1, 2] {
             let (e, _) = worst(&reference, &run_with(&m, |sys, x, _, _| (0..k).for_each(|_| exprb32(sys, x, DT / k as f64))));
+            print!("  {k}: {e:7.1e}");
+        }
+        print!(" | ETDRK4 (wheel rows)");
+        for k in [1, 2] {
+            let h = DT / k as f64;
+            let (e, _) = worst(&reference, &run_with(&m, |sys, x, _, _| {
+                let a = WheelRows::new(sys, x, h);
+                (0..k).for_each(|_| etdrk4(sys, &a, x, h))
+            }));
             print!("  {k}: {e:7.1e}");
         }
         println!(" | F_x_f range {fx_range:.0} N");
