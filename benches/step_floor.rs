@@ -13,7 +13,8 @@
 //! (c) The exponential Rosenbrock method exprb32 at 1 or 2 fixed steps per communication
 //! step, which follows a linear transient exactly; (d) Cox & Matthews' ETDRK4 with only
 //! the wheel-speed rows of the Jacobian as its linear part, which needs scalar phi functions
-//! only; and the cost of one step of each method.
+//! only, at 1 or 2 fixed steps and under error control at rtol 1e-6, 1e-5, 1e-4; and the
+//! cost of one step of each method.
 //!
 //! It also prints RODAS4's stability function R(z) against exp(z) at z = h lambda of the
 //! wheel-slip mode: at h = 10 ms and 20 m/s straight, z is about -9.2, where R(z) = 0.12
@@ -217,8 +218,9 @@ impl WheelRows {
 }
 
 /// One step of Cox & Matthews' ETDRK4 for `x' = A x + n(x)`, `n = f - A x`, with `A` the
-/// wheel rows ([`WheelRows`]); 4 evaluations of `f`.
-fn etdrk4(sys: &System, a: &WheelRows, x: &mut SVector<f64, N>, h: f64) {
+/// wheel rows ([`WheelRows`]); 4 evaluations of `f`. Returns the new state minus the last
+/// stage `c` (an error estimate).
+fn etdrk4(sys: &System, a: &WheelRows, x: &mut SVector<f64, N>, h: f64) -> SVector<f64, N> {
     let n = |y: &SVector<f64, N>| sys.rhs(y) - a.apply(y);
     let u = *x;
     let nu = n(&u);
@@ -234,6 +236,46 @@ fn etdrk4(sys: &System, a: &WheelRows, x: &mut SVector<f64, N>, h: f64) {
     let (s1, s2, s3) = (nu, na + nb, nc);
     let step = (p(1, &s1) - p(2, &s1) * 3.0 + p(3, &s1) * 4.0) + (p(2, &s2) - p(3, &s2) * 2.0) * 2.0 + (p(3, &s3) * 4.0 - p(2, &s3));
     *x = u + p(1, &a.apply(&u)) * h + step * h;
+    *x - cv
+}
+
+/// ETDRK4 under error control over `[t0, t1]`, the FMU's error norm and weights at `rtol`.
+/// The error estimate is the difference to the last stage `c`, a second-order
+/// approximation of the same point, so the step-size exponent is 1/3 (`order` = 3). `A`
+/// is taken anew whenever the step size changes; `hprop` carries the step proposal from
+/// call to call and `stats` counts (accepted, rejected) steps.
+fn etd_adaptive(sys: &System, x: &mut SVector<f64, N>, t0: f64, t1: f64, hprop: &mut f64, stats: &mut (u64, u64), rtol: f64, order: f64) {
+    let atol = SVector::<f64, N>::from(NOMINALS) * rtol;
+    let mut t = t0;
+    let mut h = hprop.min(t1 - t0);
+    let mut a = WheelRows::new(sys, x, h);
+    let mut a_h = h;
+    while t < t1 - 1e-14 {
+        let last = h >= (t1 - t) * (1.0 - 1e-12);
+        let hs = if last { t1 - t } else { h };
+        if hs != a_h {
+            a = WheelRows::new(sys, x, hs);
+            a_h = hs;
+        }
+        let mut y = *x;
+        let e = etdrk4(sys, &a, &mut y, hs);
+        let mut err: f64 = 0.0;
+        for i in 0..N {
+            let sk = atol[i] + rtol * RTOL_WEIGHTS[i] * x[i].abs().max(y[i].abs());
+            err = err.max((e[i] / sk).abs());
+        }
+        let fac = (err.powf(1.0 / order) / 0.9).clamp(1.0 / 6.0, 5.0);
+        if err <= 1.0 {
+            *x = y;
+            t += hs;
+            stats.0 += 1;
+            h = if last { h.max(hs / fac) } else { hs / fac };
+        } else {
+            stats.1 += 1;
+            h = hs / fac.max(1.0);
+        }
+    }
+    *hprop = h;
 }
 
 /// Signals at t = 0 and after every communication step, integrated by `ig` under error
@@ -395,10 +437,35 @@ fn main() {
             let h = DT / k as f64;
             let (e, _) = worst(&reference, &run_with(&m, |sys, x, _, _| {
                 let a = WheelRows::new(sys, x, h);
-                (0..k).for_each(|_| etdrk4(sys, &a, x, h))
+                (0..k).for_each(|_| { etdrk4(sys, &a, x, h); })
             }));
             print!("  {k}: {e:7.1e}");
         }
+        for rtol in [1e-6, 1e-5, 1e-4] {
+            let (mut hp, mut st) = (1e-3, (0u64, 0u64));
+            let (e, _) = worst(&reference, &run_with(&m, |sys, x, t0, t1| etd_adaptive(sys, x, t0, t1, &mut hp, &mut st, rtol, 3.0)));
+            let per = (st.0 + st.1) as f64 / (m.t_end / DT);
+            print!(" | ETDRK4 controlled {rtol:.0e}: {e:7.1e} ({per:.2} steps, {} rejected)", st.1);
+        }
         println!(" | F_x_f range {fx_range:.0} N");
     }
+    // The benchmark's manoeuvre under error control, both methods timed in this run.
+    let bench = manoeuvres().pop().unwrap();
+    let time = |f: &mut dyn FnMut()| {
+        let t0 = cpu_seconds();
+        for _ in 0..5 {
+            f();
+        }
+        (cpu_seconds() - t0) / 5.0 * 1e3
+    };
+    let rodas = time(&mut || drop(run(&bench, &mut integrator(1e-6), 0)));
+    print!("{}, CPU per run: RODAS4 at 1e-6 {rodas:.2} ms", bench.name);
+    for rtol in [1e-6, 1e-5] {
+        let ms = time(&mut || {
+            let (mut hp, mut st) = (1e-3, (0u64, 0u64));
+            drop(run_with(&bench, |sys, x, t0, t1| etd_adaptive(sys, x, t0, t1, &mut hp, &mut st, rtol, 3.0)));
+        });
+        print!(", ETDRK4 at {rtol:.0e} {ms:.2} ms");
+    }
+    println!();
 }
