@@ -449,23 +449,34 @@ fn main() {
         }
         println!(" | F_x_f range {fx_range:.0} N");
     }
-    // The benchmark's manoeuvre under error control, both methods timed in this run.
+    // The benchmark's manoeuvre under error control, the methods timed alternately in this
+    // run (median of 9 rounds).
     let bench = manoeuvres().pop().unwrap();
-    let time = |f: &mut dyn FnMut()| {
-        let t0 = cpu_seconds();
-        for _ in 0..5 {
-            f();
-        }
-        (cpu_seconds() - t0) / 5.0 * 1e3
+    let etd = |rtol: f64| {
+        let (mut hp, mut st) = (1e-3, (0u64, 0u64));
+        drop(run_with(&bench, |sys, x, t0, t1| etd_adaptive(sys, x, t0, t1, &mut hp, &mut st, rtol, 3.0)));
     };
-    let rodas = time(&mut || drop(run(&bench, &mut integrator(1e-6), 0)));
-    print!("{}, CPU per run: RODAS4 at 1e-6 {rodas:.2} ms", bench.name);
-    for rtol in [1e-6, 1e-5] {
-        let ms = time(&mut || {
-            let (mut hp, mut st) = (1e-3, (0u64, 0u64));
-            drop(run_with(&bench, |sys, x, t0, t1| etd_adaptive(sys, x, t0, t1, &mut hp, &mut st, rtol, 3.0)));
-        });
-        print!(", ETDRK4 at {rtol:.0e} {ms:.2} ms");
+    let mut ms: [Vec<f64>; 3] = Default::default();
+    for _ in 0..9 {
+        let t0 = cpu_seconds();
+        drop(run(&bench, &mut integrator(1e-6), 0));
+        let t1 = cpu_seconds();
+        etd(1e-6);
+        let t2 = cpu_seconds();
+        etd(1e-5);
+        let t3 = cpu_seconds();
+        for (v, d) in ms.iter_mut().zip([t1 - t0, t2 - t1, t3 - t2]) {
+            v.push(d * 1e3);
+        }
     }
-    println!();
+    let [a, b, c] = ms.map(|mut v| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    });
+    println!(
+        "{}, CPU per run (median of 9): RODAS4 at 1e-6 {a:.2} ms, ETDRK4 at 1e-6 {b:.2} ms ({:.2} of RODAS4), at 1e-5 {c:.2} ms ({:.2})",
+        bench.name,
+        b / a,
+        c / a
+    );
 }
