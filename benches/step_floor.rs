@@ -195,8 +195,13 @@ impl WheelRows {
                 b[i][o] = 0.0;
             }
         }
-        let ph = [0.5 * h, h].map(|tau| c.map(|ci| phis(tau * ci)));
-        WheelRows { b, c, ph }
+        let mut a = WheelRows { b, c, ph: [[[0.0; 6]; 2]; 2] };
+        a.set_step(h);
+        a
+    }
+    /// The phi values for steps of size `h`: `A` itself is kept.
+    fn set_step(&mut self, h: f64) {
+        self.ph = [0.5 * h, h].map(|tau| self.c.map(|ci| phis(tau * ci)));
     }
     fn apply(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
         let mut r = SVector::zeros();
@@ -242,8 +247,9 @@ fn etdrk4(sys: &System, a: &WheelRows, x: &mut SVector<f64, N>, h: f64) -> SVect
 /// ETDRK4 under error control over `[t0, t1]`, the FMU's error norm and weights at `rtol`.
 /// The error estimate is the difference to the last stage `c`, a second-order
 /// approximation of the same point, so the step-size exponent is 1/3 (`order` = 3). `A`
-/// is taken anew whenever the step size changes; `hprop` carries the step proposal from
-/// call to call and `stats` counts (accepted, rejected) steps.
+/// is taken once per call, at its start (one Jacobian per communication step); `hprop`
+/// carries the step proposal from call to call and `stats` counts (accepted, rejected)
+/// steps.
 fn etd_adaptive(sys: &System, x: &mut SVector<f64, N>, t0: f64, t1: f64, hprop: &mut f64, stats: &mut (u64, u64), rtol: f64, order: f64) {
     let atol = SVector::<f64, N>::from(NOMINALS) * rtol;
     let mut t = t0;
@@ -254,7 +260,8 @@ fn etd_adaptive(sys: &System, x: &mut SVector<f64, N>, t0: f64, t1: f64, hprop: 
         let last = h >= (t1 - t) * (1.0 - 1e-12);
         let hs = if last { t1 - t } else { h };
         if hs != a_h {
-            a = WheelRows::new(sys, x, hs);
+            // A from the start of the call; only the phi values follow the step size.
+            a.set_step(hs);
             a_h = hs;
         }
         let mut y = *x;
