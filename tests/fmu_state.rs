@@ -140,10 +140,11 @@ fn bad_blobs_are_refused_with_a_message_and_the_instance_stays_usable() {
     reseal(&mut foreign);
     cases.push(("foreign model", foreign, "GUID"));
     // A NaN state behind a valid checksum. The model's part ends the blob: x (count +
-    // 8 values), rtol, atol (count + 8), h_max, max_steps, h, h_first, 6 counters, du
-    // (count + 7); x[0] is 280 bytes before the end.
+    // 8 values), rtol, atol (count + 8), h_max, max_steps, h, h_first, 6 counters, the
+    // exponential integrator's h, h_first and 6 counters, fallbacks, rest, backoff, du
+    // (count + 7); x[0] is 368 bytes before the end.
     let mut nan = good.clone();
-    let off = nan.len() - 280;
+    let off = nan.len() - 368;
     nan[off..off + 8].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
     reseal(&mut nan);
     cases.push(("NaN state", nan, "not finite"));

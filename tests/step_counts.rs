@@ -1,20 +1,22 @@
 //! Integrator work on the benchmark's manoeuvre (benches/sine_steer.rs: 10 s of 0.5 Hz,
-//! 2 deg sine steer at 20 m/s in 10 ms communication steps) through the C ABI, pinned:
-//! a held input that jumps at every communication point must not cost a rejected first
-//! step per call.
+//! 2 deg sine steer at 20 m/s in 10 ms communication steps) through the C ABI, pinned: at
+//! the default tolerance the exponential integrator does all of it with one Jacobian per
+//! communication step; at 1e-10 RODAS4 does, without a rejected first step per call.
 
 mod common;
 
 use common::*;
 use vehicle_fmu::fmi::exports::*;
 use vehicle_fmu::fmi::instance::Instance;
+use vehicle_fmu::integrator::Stats;
 use vehicle_fmu::models::single_track::md::vr;
 
-#[test]
-fn sine_steer_takes_few_rejected_steps() {
+const CALLS: u64 = 1000;
+
+fn sine_steer(tolerance: Option<f64>) -> Stats {
     let host = Host::new();
-    let c = host.ready(CS, &[], None);
-    for k in 0..1000 {
+    let c = host.ready(CS, &[], tolerance);
+    for k in 0..CALLS {
         let t = k as f64 * 0.01;
         set(&host, c, vr::DELTA_F, 2f64.to_radians() * (std::f64::consts::PI * t).sin());
         assert_eq!(unsafe { fmi2DoStep(c, t, 0.01, 1) }, 0, "{}", host.last());
@@ -22,10 +24,27 @@ fn sine_steer_takes_few_rejected_steps() {
     // SAFETY: the component is this library's `Instance`, alive until freed below.
     let s = unsafe { &*(c as *const Instance) }.stats();
     unsafe { fmi2FreeInstance(c) };
-    // Measured 5,041 steps and 79 rejected (README, `cargo bench --bench sine_steer`);
-    // starting each call from the last step's proposal instead took 4,887 steps and
-    // 3,396 rejected.
-    assert!((4800..=5300).contains(&s.steps), "{s:?}");
+    s
+}
+
+#[test]
+fn default_tolerance_runs_the_exponential_integrator_alone() {
+    let s = sine_steer(None);
+    // Measured 2,576 steps and 2 rejected (README, `cargo bench --bench sine_steer`);
+    // RODAS4 needs 5,041 for the same bound.
+    assert!((2400..=2800).contains(&s.steps), "{s:?}");
+    assert!(s.rejected * 100 <= s.steps, "more than 1 % rejected: {s:?}");
+    assert_eq!((s.fallbacks, s.lu), (0, 0), "RODAS4 did some of the work: {s:?}");
+    // One Jacobian (for A) per call; 3 right-hand sides per attempt and one more after
+    // each accepted step that is not the last of its call.
+    assert_eq!(s.jac_evals, CALLS, "{s:?}");
+    assert_eq!(s.rhs_evals, 3 * (s.steps + s.rejected) + (s.steps - CALLS), "{s:?}");
+}
+
+#[test]
+fn tight_tolerance_runs_rodas4_with_few_rejected_steps() {
+    let s = sine_steer(Some(1e-10));
+    assert_eq!(s.fallbacks, 0, "{s:?}");
     assert!(s.rejected * 25 <= s.steps, "more than 4 % rejected: {s:?}");
     // Every attempt costs 5 right-hand sides and an LU; the Jacobian is evaluated once per
     // point the integrator starts from, i.e. once per accepted step.

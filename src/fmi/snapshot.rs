@@ -10,7 +10,7 @@
 //! ```text
 //! offset  size  field
 //!      0     8  magic "VFMUSTAT"
-//!      8     4  format version (u32, currently 2)
+//!      8     4  format version (u32, currently 3)
 //!     12     8  total length in bytes, header included (u64)
 //!     20     8  FNV-1a 64 checksum of every byte from offset 28 on (u64)
 //!     28        model identifier (u32 length + UTF-8), GUID (u32 length + UTF-8),
@@ -30,7 +30,7 @@ pub const STATE_MAGIC: u64 = 0x5346_4d55_5354_4154; // "SFMUSTAT"
 /// First bytes of a serialized FMU state.
 pub const MAGIC: &[u8; 8] = b"VFMUSTAT";
 /// Version of the serialized format this library writes and reads.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 /// Bytes before the checksummed part.
 pub const HEADER_LEN: usize = 28;
 

@@ -59,6 +59,24 @@ pub struct Stats {
     pub lu: u64,
     /// Evaluations of `df/dt` (non-autonomous systems only).
     pub time_derivative_evals: u64,
+    /// Calls the exponential integrator gave back to RODAS4 (counted by the model that
+    /// combines them; 0 for either integrator alone).
+    pub fallbacks: u64,
+}
+
+impl std::ops::Add for Stats {
+    type Output = Stats;
+    fn add(self, o: Stats) -> Stats {
+        Stats {
+            steps: self.steps + o.steps,
+            rejected: self.rejected + o.rejected,
+            rhs_evals: self.rhs_evals + o.rhs_evals,
+            jac_evals: self.jac_evals + o.jac_evals,
+            lu: self.lu + o.lu,
+            time_derivative_evals: self.time_derivative_evals + o.time_derivative_evals,
+            fallbacks: self.fallbacks + o.fallbacks,
+        }
+    }
 }
 
 /// Why an integration stopped short of the stop time. The state passed in is unchanged.
@@ -72,6 +90,12 @@ pub enum Failure {
     Singular { t: f64, h: f64 },
     /// More steps than `max_steps` in one call.
     TooManySteps { t: f64, steps: u64 },
+    /// The exponential integrator's stiff states are coupled: the derivative of stiff
+    /// state `row` depends on stiff state `column`.
+    CoupledStiffStates { t: f64, row: usize, column: usize },
+    /// The part an exponential integrator treats explicitly is too stiff for the interval:
+    /// its largest diagonal rate `rate` (1/s) times the interval exceeds the method's reach.
+    ExplicitPartStiff { t: f64, rate: f64 },
 }
 
 impl std::fmt::Display for Failure {
@@ -83,6 +107,10 @@ impl std::fmt::Display for Failure {
             }
             Failure::Singular { t, h } => write!(f, "singular iteration matrix at t = {t} s, h = {h:e} s"),
             Failure::TooManySteps { t, steps } => write!(f, "more than {steps} steps in one call, stopped at t = {t} s"),
+            Failure::CoupledStiffStates { t, row, column } => {
+                write!(f, "the derivative of stiff state {row} depends on stiff state {column} at t = {t} s")
+            }
+            Failure::ExplicitPartStiff { t, rate } => write!(f, "the explicit part is stiff ({rate:e} 1/s) at t = {t} s"),
         }
     }
 }

@@ -16,7 +16,7 @@ use num_dual::{Dual64, DualSVec64};
 
 use super::wire::{Reader, Writer};
 use super::Model;
-use crate::integrator::{OdeSystem, Rodas4, Stats};
+use crate::integrator::{Etdrk4, Failure, OdeSystem, Rodas4, Stats};
 use crate::physics::scalar::Real;
 
 /// An ODE model `dx/dt = f(x, u)`, `y = g(x, u)` with `N` continuous states and `NU`
@@ -36,6 +36,10 @@ pub trait OdeModel<const N: usize, const NU: usize>: Clone + Send + 'static {
     const DERIVATIVES: [usize; N];
     /// Value-array positions of the continuous real inputs, in the order of `u`.
     const INPUTS: [usize; NU];
+    /// Positions, in the integrator's basis, of the stiff states whose Jacobian rows are
+    /// the linear part of the exponential integrator [`Etdrk4`]; no one of them may depend
+    /// on another. Empty (the default): co-simulation uses RODAS4 alone.
+    const STIFF: &'static [usize] = &[];
 
     /// The parameters as the value array holds them.
     fn from_values(values: &[f64]) -> Self;
@@ -112,10 +116,42 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> OdeSystem<N> for Ramp<
     }
 }
 
+/// Below this relative tolerance co-simulation uses RODAS4 alone: the exponential
+/// integrator's second-order error estimate makes its step count grow as `rtol^(-1/3)`
+/// (at 1e-10 it takes 20 to 40 steps per 10 ms and exceeds its step limit; `cargo bench
+/// --bench step_floor`).
+pub const EXPONENTIAL_MIN_RTOL: f64 = 1e-8;
+
+/// Communication steps for which the exponential integrator rests after it gave a call
+/// back to RODAS4: this doubles with each further fallback up to
+/// [`EXPONENTIAL_MAX_BACKOFF`], and is 0 again after a success.
+const EXPONENTIAL_MAX_BACKOFF: u64 = 64;
+
+/// An integrator's work counters, in the serialized FMU state.
+fn write_stats(w: &mut Writer, s: &Stats) {
+    for c in [s.steps, s.rejected, s.rhs_evals, s.jac_evals, s.lu, s.time_derivative_evals] {
+        w.u64(c);
+    }
+}
+
+fn read_stats(r: &mut Reader, whose: &str) -> Result<Stats, String> {
+    let mut c = [0u64; 6];
+    for (i, v) in c.iter_mut().enumerate() {
+        *v = r.u64(&format!("{whose} counter {i}"))?;
+    }
+    Ok(Stats { steps: c[0], rejected: c[1], rhs_evals: c[2], jac_evals: c[3], lu: c[4], time_derivative_evals: c[5], fallbacks: 0 })
+}
+
 /// Any [`OdeModel`] behind the FMI layer.
 pub struct OdeFmu<M, const N: usize, const NU: usize> {
     x: [f64; N],
     integrator: Rodas4<N>,
+    /// The exponential integrator of co-simulation, for models with [`OdeModel::STIFF`].
+    exponential: Etdrk4<N>,
+    /// Calls given back to RODAS4, communication steps left to rest, the current rest.
+    fallbacks: u64,
+    rest_left: u64,
+    backoff: u64,
     /// First time derivatives of the inputs (0: held), in force until set again.
     du: [f64; NU],
     _model: PhantomData<fn() -> M>,
@@ -123,7 +159,16 @@ pub struct OdeFmu<M, const N: usize, const NU: usize> {
 
 impl<M, const N: usize, const NU: usize> Clone for OdeFmu<M, N, NU> {
     fn clone(&self) -> Self {
-        OdeFmu { x: self.x, integrator: self.integrator.clone(), du: self.du, _model: PhantomData }
+        OdeFmu {
+            x: self.x,
+            integrator: self.integrator.clone(),
+            exponential: self.exponential.clone(),
+            fallbacks: self.fallbacks,
+            rest_left: self.rest_left,
+            backoff: self.backoff,
+            du: self.du,
+            _model: PhantomData,
+        }
     }
 }
 
@@ -134,7 +179,8 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> OdeFmu<M, N, NU> {
         integrator.rtol = rtol;
         integrator.atol = SVector::from(M::NOMINALS) * rtol;
         integrator.rtol_weight = SVector::from(M::RTOL_WEIGHTS);
-        OdeFmu { x: [0.0; N], integrator, du: [0.0; NU], _model: PhantomData }
+        let exponential = Etdrk4 { rtol, atol: integrator.atol, rtol_weight: integrator.rtol_weight, ..Default::default() };
+        OdeFmu { x: [0.0; N], integrator, exponential, fallbacks: 0, rest_left: 0, backoff: 0, du: [0.0; NU], _model: PhantomData }
     }
 
     /// The continuous state.
@@ -180,6 +226,8 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N,
     fn set_tolerance(&mut self, rtol: f64) {
         self.integrator.rtol = rtol;
         self.integrator.atol = SVector::from(M::NOMINALS) * rtol;
+        self.exponential.rtol = rtol;
+        self.exponential.atol = self.integrator.atol;
     }
 
     fn initialize(&mut self, values: &mut [f64]) -> Result<(), String> {
@@ -192,6 +240,9 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N,
         self.x = x0;
         self.integrator.h = 0.0;
         self.integrator.h_first = 0.0;
+        self.exponential.h = 0.0;
+        self.exponential.h_first = 0.0;
+        (self.rest_left, self.backoff) = (0, 0);
         self.du = [0.0; NU];
         self.update_outputs(values);
         Ok(())
@@ -209,8 +260,40 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N,
         let mut y = self.x;
         M::to_basis(&mut y);
         let mut y = SVector::from(y);
+        // The exponential integrator first, where the model has one and the tolerance
+        // suits it; RODAS4 for the call when it gives up (the state is then unchanged).
+        let mut done = false;
+        if !M::STIFF.is_empty() && self.exponential.rtol >= EXPONENTIAL_MIN_RTOL {
+            if self.rest_left > 0 {
+                self.rest_left -= 1;
+            } else {
+                let mut e = self.exponential.clone();
+                let mut ye = y;
+                match e.integrate(&sys, &mut ye, t, t + h, M::STIFF) {
+                    Ok(()) => {
+                        (y, done, self.backoff) = (ye, true, 0);
+                        self.exponential = e;
+                    }
+                    // Refused before any step (one Jacobian spent): RODAS4 for this call.
+                    Err(Failure::ExplicitPartStiff { .. }) => {
+                        self.exponential.stats = e.stats;
+                        self.fallbacks += 1;
+                    }
+                    Err(_) => {
+                        // Its work counts; its state stays as before the call, and it
+                        // rests for a while.
+                        self.exponential.stats = e.stats;
+                        self.fallbacks += 1;
+                        self.backoff = (self.backoff * 2).clamp(1, EXPONENTIAL_MAX_BACKOFF);
+                        self.rest_left = self.backoff;
+                    }
+                }
+            }
+        }
         let mut ig = self.integrator.clone();
-        ig.integrate(&sys, &mut y, t, t + h).map_err(|e| format!("integration failed: {e}"))?;
+        if !done {
+            ig.integrate(&sys, &mut y, t, t + h).map_err(|e| format!("integration failed: {e}"))?;
+        }
         let mut x: [f64; N] = y.into();
         M::from_basis(&mut x);
         self.x = x;
@@ -227,7 +310,7 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N,
     }
 
     fn stats(&self) -> Stats {
-        self.integrator.stats
+        self.integrator.stats + self.exponential.stats + Stats { fallbacks: self.fallbacks, ..Stats::default() }
     }
 
     fn state_indices(&self) -> &'static [usize] {
@@ -300,8 +383,12 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N,
         w.u64(ig.max_steps);
         w.f64(ig.h);
         w.f64(ig.h_first);
-        let s = &ig.stats;
-        for c in [s.steps, s.rejected, s.rhs_evals, s.jac_evals, s.lu, s.time_derivative_evals] {
+        write_stats(w, &ig.stats);
+        let e = &self.exponential;
+        w.f64(e.h);
+        w.f64(e.h_first);
+        write_stats(w, &e.stats);
+        for c in [self.fallbacks, self.rest_left, self.backoff] {
             w.u64(c);
         }
         w.f64s(&self.du);
@@ -329,9 +416,18 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N,
         if h_first < 0.0 {
             return Err(format!("proposed first step size = {h_first} is negative"));
         }
-        let mut c = [0u64; 6];
-        for (i, v) in c.iter_mut().enumerate() {
-            *v = r.u64(&format!("integrator counter {i}"))?;
+        let stats = read_stats(r, "integrator")?;
+        let eh = r.finite("exponential integrator's proposed step size")?;
+        let eh_first = r.finite("exponential integrator's proposed first step size")?;
+        if eh < 0.0 || eh_first < 0.0 {
+            return Err(format!("exponential integrator's proposed step sizes {eh}, {eh_first} are negative"));
+        }
+        let estats = read_stats(r, "exponential integrator")?;
+        let fallbacks = r.u64("fallbacks")?;
+        let rest_left = r.u64("exponential integrator's rest")?;
+        let backoff = r.u64("exponential integrator's backoff")?;
+        if rest_left > EXPONENTIAL_MAX_BACKOFF || backoff > EXPONENTIAL_MAX_BACKOFF {
+            return Err(format!("exponential integrator's rest {rest_left} or backoff {backoff} exceeds {EXPONENTIAL_MAX_BACKOFF}"));
         }
         let mut du = [0.0; NU];
         r.f64s_into(&mut du, "input derivatives")?;
@@ -344,7 +440,14 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N,
         ig.max_steps = max_steps;
         ig.h = h;
         ig.h_first = h_first;
-        ig.stats = Stats { steps: c[0], rejected: c[1], rhs_evals: c[2], jac_evals: c[3], lu: c[4], time_derivative_evals: c[5] };
+        ig.stats = stats;
+        let e = &mut self.exponential;
+        e.rtol = rtol;
+        e.atol = SVector::from(atol);
+        e.h = eh;
+        e.h_first = eh_first;
+        e.stats = estats;
+        (self.fallbacks, self.rest_left, self.backoff) = (fallbacks, rest_left, backoff);
         self.du = du;
         Ok(())
     }

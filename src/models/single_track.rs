@@ -90,6 +90,9 @@ impl OdeModel<N, NU> for SingleTrack {
     // The order of st::Inputs::from_array.
     const INPUTS: [usize; NU] =
         [idx::DELTA_F, idx::DELTA_R, idx::TAU_DRIVE_F, idx::TAU_BRAKE_F, idx::TAU_DRIVE_R, idx::TAU_BRAKE_R, idx::MU];
+    // The wheel speeds carry the stiff wheel-slip mode; neither's derivative depends on
+    // the other's speed (a test checks it on the Jacobian).
+    const STIFF: &'static [usize] = &[s::OMEGA_F, s::OMEGA_R];
 
     fn from_values(values: &[f64]) -> Self {
         SingleTrack { p: params(values) }
@@ -161,6 +164,26 @@ impl OdeSystem<N> for System {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn no_stiff_state_depends_on_another() {
+        // Etdrk4 needs the stiff rows' stiff block diagonal: each wheel's spin rate sees its
+        // own slip only. Driving, braking, sliding and stuck wheels, in a turn.
+        let p = Params::default();
+        for (v, beta, omega_scale, tau) in [(20.0, 0.0, 1.0, 0.0), (15.0, 0.05, 1.02, 500.0), (8.0, -0.1, 0.5, -800.0), (0.0, 0.0, 0.0, 0.0)] {
+            let u = Inputs { delta_f: 0.05, tau_drive_r: tau.max(0.0), tau_brake_f: (-tau).max(0.0), mu: 1.0, ..Default::default() };
+            let mut x = st::initial_state(&p, &u, v, beta, 0.1, [0.0; 3]);
+            x[s::OMEGA_F] *= omega_scale;
+            let (_, j) = System { p, u }.jacobian(&SVector::from(x));
+            for &w in SingleTrack::STIFF {
+                for &o in SingleTrack::STIFF {
+                    if o != w {
+                        assert_eq!(j[(w, o)], 0.0, "d(der state {w})/d(state {o}) at v = {v}");
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn state_order_matches_the_xml_derivatives() {
