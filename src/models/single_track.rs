@@ -170,7 +170,7 @@ mod tests {
         // Etdrk4 needs the stiff rows' stiff block diagonal: each wheel's spin rate sees its
         // own slip only. Driving, braking, sliding and stuck wheels, in a turn.
         let p = Params::default();
-        for (v, beta, omega_scale, tau) in [(20.0, 0.0, 1.0, 0.0), (15.0, 0.05, 1.02, 500.0), (8.0, -0.1, 0.5, -800.0), (0.0, 0.0, 0.0, 0.0)] {
+        for (v, beta, omega_scale, tau) in [(20.0, 0.0, 1.0, 0.0f64), (15.0, 0.05, 1.02, 500.0), (8.0, -0.1, 0.5, -800.0), (0.0, 0.0, 0.0, 0.0)] {
             let u = Inputs { delta_f: 0.05, tau_drive_r: tau.max(0.0), tau_brake_f: (-tau).max(0.0), mu: 1.0, ..Default::default() };
             let mut x = st::initial_state(&p, &u, v, beta, 0.1, [0.0; 3]);
             x[s::OMEGA_F] *= omega_scale;
