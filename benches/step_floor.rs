@@ -11,10 +11,10 @@
 //! including t = 0, and the bound at the default tolerance is 1e-4.
 //!
 //! (c) The exponential Rosenbrock method exprb32 at 1 or 2 fixed steps per communication
-//! step, which follows a linear transient exactly; (d) Cox & Matthews' ETDRK4 with only
-//! the wheel-speed rows of the Jacobian as its linear part, which needs scalar phi functions
-//! only, at 1 or 2 fixed steps and under error control at rtol 1e-6, 1e-5, 1e-4; and the
-//! cost of one step of each method.
+//! step, which follows a linear transient exactly; (d) the FMU's ETDRK4
+//! (src/integrator/etd.rs: the wheel-speed rows of the Jacobian as its linear part) at 1 or
+//! 2 fixed steps and as the FMU runs it (error-controlled, RODAS4 where it refuses) at rtol
+//! 1e-6 and 1e-5; and the cost of one step of each method.
 //!
 //! It also prints RODAS4's stability function R(z) against exp(z) at z = h lambda of the
 //! wheel-slip mode: at h = 10 ms and 20 m/s straight, z is about -9.2, where R(z) = 0.12
@@ -24,7 +24,7 @@
 //! Run: `cargo bench --bench step_floor`.
 
 use nalgebra::{SMatrix, SVector};
-use vehicle_fmu::integrator::{OdeSystem, Rodas4};
+use vehicle_fmu::integrator::{Etdrk4, OdeSystem, Rodas4};
 use vehicle_fmu::models::single_track::{System, NOMINALS, RTOL_WEIGHTS};
 use num_dual::Dual64;
 use vehicle_fmu::physics::single_track::{self as st, initial_state, s, Inputs, Params, N};
@@ -141,148 +141,25 @@ fn exprb32(sys: &System, x: &mut SVector<f64, N>, h: f64) {
     *x = u2 + phi3_times(&hj, &d2) * (2.0 * h);
 }
 
-/// `phi_0(z) .. phi_5(z)`, `phi_{k+1}(z) = (phi_k(z) - 1/k!) / z`, by their series near 0.
-fn phis(z: f64) -> [f64; 6] {
-    let fact = |k: usize| (1..=k).map(|i| i as f64).product::<f64>();
-    let mut p = [0.0; 6];
-    if z.abs() < 1.0 {
-        for (k, pk) in p.iter_mut().enumerate() {
-            let (mut sum, mut term) = (0.0, 1.0 / fact(k));
-            for j in 0..25 {
-                sum += term;
-                term *= z / (j + k + 1) as f64;
-            }
-            *pk = sum;
-        }
-    } else {
-        p[0] = z.exp();
-        for k in 0..5 {
-            p[k + 1] = (p[k] - 1.0 / fact(k)) / z;
-        }
-    }
-    p
-}
-
-/// The linear part of an exponential Runge-Kutta method: `A` = the wheel-speed rows of the
-/// Jacobian (zero elsewhere). No wheel speed's derivative depends on the other wheel speed,
-/// so with the states ordered (others s, wheels w)
-///
-/// ```text
-/// A = [[0, 0], [B, diag(c)]],   phi_k(tau A) = [[I/k!, 0], [tau phi_{k+1}(tau c) B, phi_k(tau c)]]
-/// ```
-///
-/// (from `A^j = [[0, 0], [diag(c)^(j-1) B, diag(c)^j]]`): scalar phi functions only. The
-/// wheel-slip transient is then followed exactly; the rest of the system, non-stiff, is
-/// treated explicitly.
-struct WheelRows {
-    b: [SVector<f64, N>; 2],
-    c: [f64; 2],
-    /// phi_0..5 of (h/2) c_i and h c_i.
-    ph: [[[f64; 6]; 2]; 2],
-}
-
 const WHEELS: [usize; 2] = [s::OMEGA_F, s::OMEGA_R];
 
-impl WheelRows {
-    fn new(sys: &System, x: &SVector<f64, N>, h: f64) -> WheelRows {
-        let (_, j) = sys.jacobian(x);
-        let mut b = [SVector::zeros(); 2];
-        let mut c = [0.0; 2];
-        for (i, &w) in WHEELS.iter().enumerate() {
-            b[i] = j.row(w).transpose();
-            c[i] = b[i][w];
-            for &o in &WHEELS {
-                b[i][o] = 0.0;
-            }
-        }
-        let mut a = WheelRows { b, c, ph: [[[0.0; 6]; 2]; 2] };
-        a.set_step(h);
-        a
-    }
-    /// The phi values for steps of size `h`: `A` itself is kept.
-    fn set_step(&mut self, h: f64) {
-        self.ph = [0.5 * h, h].map(|tau| self.c.map(|ci| phis(tau * ci)));
-    }
-    fn apply(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut r = SVector::zeros();
-        for (i, &w) in WHEELS.iter().enumerate() {
-            r[w] = self.c[i] * v[w] + self.b[i].dot(v);
-        }
-        r
-    }
-    /// `phi_k(tau A) v` with tau = h/2 (`half`) or h.
-    fn phi(&self, k: usize, half: bool, tau: f64, v: &SVector<f64, N>) -> SVector<f64, N> {
-        let fact = [1.0, 1.0, 2.0, 6.0, 24.0];
-        let mut r = v / fact[k];
-        for (i, &w) in WHEELS.iter().enumerate() {
-            let ph = &self.ph[half as usize ^ 1][i];
-            r[w] = ph[k] * v[w] + ph[k + 1] * tau * self.b[i].dot(v);
-        }
-        r
-    }
+/// The library's ETDRK4 as the FMU configures it, at `rtol` (`fixed`: accept every step).
+fn exponential(rtol: f64) -> Etdrk4<N> {
+    Etdrk4 { rtol, atol: SVector::from(NOMINALS) * rtol, rtol_weight: SVector::from(RTOL_WEIGHTS), ..Default::default() }
 }
 
-/// One step of Cox & Matthews' ETDRK4 for `x' = A x + n(x)`, `n = f - A x`, with `A` the
-/// wheel rows ([`WheelRows`]); 4 evaluations of `f`. Returns the new state minus the last
-/// stage `c` (an error estimate).
-fn etdrk4(sys: &System, a: &WheelRows, x: &mut SVector<f64, N>, h: f64) -> SVector<f64, N> {
-    let n = |y: &SVector<f64, N>| sys.rhs(y) - a.apply(y);
-    let u = *x;
-    let nu = n(&u);
-    // e^{tau A} y = y + tau phi_1(tau A) A y.
-    let half = |y: &SVector<f64, N>, w: &SVector<f64, N>| y + a.phi(1, true, h / 2.0, &(a.apply(y) + w)) * (h / 2.0);
-    let av = half(&u, &nu);
-    let na = n(&av);
-    let bv = half(&u, &na);
-    let nb = n(&bv);
-    let cv = half(&av, &(nb * 2.0 - nu));
-    let nc = n(&cv);
-    let p = |k: usize, v: &SVector<f64, N>| a.phi(k, false, h, v);
-    let (s1, s2, s3) = (nu, na + nb, nc);
-    let step = (p(1, &s1) - p(2, &s1) * 3.0 + p(3, &s1) * 4.0) + (p(2, &s2) - p(3, &s2) * 2.0) * 2.0 + (p(3, &s3) * 4.0 - p(2, &s3));
-    *x = u + p(1, &a.apply(&u)) * h + step * h;
-    *x - cv
-}
-
-/// ETDRK4 under error control over `[t0, t1]`, the FMU's error norm and weights at `rtol`.
-/// The error estimate is the difference to the last stage `c`, a second-order
-/// approximation of the same point, so the step-size exponent is 1/3 (`order` = 3). `A`
-/// is taken once per call, at its start (one Jacobian per communication step); `hprop`
-/// carries the step proposal from call to call and `stats` counts (accepted, rejected)
-/// steps.
-fn etd_adaptive(sys: &System, x: &mut SVector<f64, N>, t0: f64, t1: f64, hprop: &mut f64, stats: &mut (u64, u64), rtol: f64, order: f64) {
-    let atol = SVector::<f64, N>::from(NOMINALS) * rtol;
-    let mut t = t0;
-    let mut h = hprop.min(t1 - t0);
-    let mut a = WheelRows::new(sys, x, h);
-    let mut a_h = h;
-    while t < t1 - 1e-14 {
-        let last = h >= (t1 - t) * (1.0 - 1e-12);
-        let hs = if last { t1 - t } else { h };
-        if hs != a_h {
-            // A from the start of the call; only the phi values follow the step size.
-            a.set_step(hs);
-            a_h = hs;
-        }
-        let mut y = *x;
-        let e = etdrk4(sys, &a, &mut y, hs);
-        let mut err: f64 = 0.0;
-        for i in 0..N {
-            let sk = atol[i] + rtol * RTOL_WEIGHTS[i] * x[i].abs().max(y[i].abs());
-            err = err.max((e[i] / sk).abs());
-        }
-        let fac = (err.powf(1.0 / order) / 0.9).clamp(1.0 / 6.0, 5.0);
-        if err <= 1.0 {
-            *x = y;
-            t += hs;
-            stats.0 += 1;
-            h = if last { h.max(hs / fac) } else { hs / fac };
-        } else {
-            stats.1 += 1;
-            h = hs / fac.max(1.0);
-        }
+/// One communication step as the FMU takes it: ETDRK4, RODAS4 where ETDRK4 refuses or
+/// gives up (counted in `fallbacks`).
+fn fmu_step(e: &mut Etdrk4<N>, r: &mut Rodas4<N>, fallbacks: &mut u64, sys: &System, x: &mut SVector<f64, N>, t0: f64, t1: f64) {
+    let mut trial = e.clone();
+    let mut y = *x;
+    if trial.integrate(sys, &mut y, t0, t1, &WHEELS).is_ok() {
+        (*e, *x) = (trial, y);
+    } else {
+        e.stats = trial.stats;
+        *fallbacks += 1;
+        r.integrate(sys, x, t0, t1).unwrap();
     }
-    *hprop = h;
 }
 
 /// Signals at t = 0 and after every communication step, integrated by `ig` under error
@@ -383,37 +260,32 @@ fn main() {
     {
         let u = held(2.0 * DEG);
         let sys = System { p, u };
-        let mut x = SVector::from(initial_state(&p, &u, 20.0, 0.0, 0.0, [0.0; 3]));
+        // Each step from the same state at 20 m/s (a run would slow the car down).
+        let x0 = SVector::from(initial_state(&p, &u, 20.0, 0.0, 0.0, [0.0; 3]));
         let reps = 2000;
         let t0 = cpu_seconds();
         for _ in 0..reps {
-            exprb32(&sys, &mut x, DT);
+            std::hint::black_box(exprb32(&sys, &mut x0.clone(), DT));
         }
         let t1 = cpu_seconds();
         let mut ig = integrator(1e9);
-        for k in 0..reps {
+        for _ in 0..reps {
             ig.h = DT * (1.0 + 1e-9);
-            ig.integrate(&sys, &mut x, k as f64 * DT, (k + 1) as f64 * DT).unwrap();
+            ig.integrate(&sys, &mut x0.clone(), 0.0, DT).unwrap();
         }
         let t2 = cpu_seconds();
+        let mut e = exponential(1e9);
         for _ in 0..reps {
-            let a = WheelRows::new(&sys, &x, DT);
-            etdrk4(&sys, &a, &mut x, DT);
+            (e.h, e.h_first) = (DT * (1.0 + 1e-9), DT * (1.0 + 1e-9));
+            e.integrate(&sys, &mut x0.clone(), 0.0, DT, &WHEELS).unwrap();
         }
         let t3 = cpu_seconds();
-        let a = WheelRows::new(&sys, &x, DT);
-        for _ in 0..reps {
-            etdrk4(&sys, &a, &mut x, DT);
-        }
-        let t4 = cpu_seconds();
         let us = |dt: f64| dt / reps as f64 * 1e6;
         println!(
-            "one 10 ms step: exprb32 (two nalgebra matrix exponentials) {:.1} us, RODAS4 {:.1} us, \
-             ETDRK4 with the wheel rows {:.1} us ({:.1} us when A is kept from an earlier step)",
+            "one 10 ms step: exprb32 (two nalgebra matrix exponentials) {:.1} us, RODAS4 {:.1} us, ETDRK4 (one Jacobian for A) {:.1} us",
             us(t1 - t0),
             us(t2 - t1),
-            us(t3 - t2),
-            us(t4 - t3)
+            us(t3 - t2)
         );
     }
     println!("worst error / max(range, floor), bound 1e-4 at the default tolerance:");
@@ -439,20 +311,23 @@ fn main() {
             let (e, _) = worst(&reference, &run_with(&m, |sys, x, _, _| (0..k).for_each(|_| exprb32(sys, x, DT / k as f64))));
             print!("  {k}: {e:7.1e}");
         }
-        print!(" | ETDRK4 (wheel rows)");
+        print!(" | ETDRK4 fixed");
         for k in [1, 2] {
             let h = DT / k as f64;
-            let (e, _) = worst(&reference, &run_with(&m, |sys, x, _, _| {
-                let a = WheelRows::new(sys, x, h);
-                (0..k).for_each(|_| { etdrk4(sys, &a, x, h); })
+            let mut e = exponential(1e9);
+            let (err, _) = worst(&reference, &run_with(&m, |sys, x, t0, _| {
+                for i in 0..k {
+                    (e.h, e.h_first) = (h * (1.0 + 1e-9), h * (1.0 + 1e-9));
+                    e.integrate(sys, x, t0 + i as f64 * h, t0 + (i + 1) as f64 * h, &WHEELS).unwrap();
+                }
             }));
-            print!("  {k}: {e:7.1e}");
+            print!("  {k}: {err:7.1e}");
         }
-        for rtol in [1e-6, 1e-5, 1e-4] {
-            let (mut hp, mut st) = (1e-3, (0u64, 0u64));
-            let (e, _) = worst(&reference, &run_with(&m, |sys, x, t0, t1| etd_adaptive(sys, x, t0, t1, &mut hp, &mut st, rtol, 3.0)));
-            let per = (st.0 + st.1) as f64 / (m.t_end / DT);
-            print!(" | ETDRK4 controlled {rtol:.0e}: {e:7.1e} ({per:.2} steps, {} rejected)", st.1);
+        for rtol in [1e-6, 1e-5] {
+            let (mut e, mut r, mut fallbacks) = (exponential(rtol), integrator(rtol), 0);
+            let (err, _) = worst(&reference, &run_with(&m, |sys, x, t0, t1| fmu_step(&mut e, &mut r, &mut fallbacks, sys, x, t0, t1)));
+            let per = (e.stats.steps + e.stats.rejected) as f64 / (m.t_end / DT);
+            print!(" | ETDRK4 {rtol:.0e}: {err:7.1e} ({per:.2} steps, {} rejected, {fallbacks} to RODAS4)", e.stats.rejected);
         }
         println!(" | F_x_f range {fx_range:.0} N");
     }
@@ -460,8 +335,8 @@ fn main() {
     // run (median of 9 rounds).
     let bench = manoeuvres().pop().unwrap();
     let etd = |rtol: f64| {
-        let (mut hp, mut st) = (1e-3, (0u64, 0u64));
-        drop(run_with(&bench, |sys, x, t0, t1| etd_adaptive(sys, x, t0, t1, &mut hp, &mut st, rtol, 3.0)));
+        let (mut e, mut r, mut fallbacks) = (exponential(rtol), integrator(rtol), 0);
+        drop(run_with(&bench, |sys, x, t0, t1| fmu_step(&mut e, &mut r, &mut fallbacks, sys, x, t0, t1)));
     };
     let mut ms: [Vec<f64>; 3] = Default::default();
     for _ in 0..9 {
