@@ -111,7 +111,7 @@ fn main() {
     }
     let (a, b, d, l) = (median(t_fmu), median(t_rk4), median(t_dt), median(t_loose));
     println!("sine steer 10 s @ 10 ms, median of {reps} (CPU):");
-    println!("  FMU via C ABI (RODAS4, rtol 1e-6): {:8.3} ms   final r = {r_fmu:.9}", a * 1e3);
+    println!("  SingleTrack.fmu via C ABI, default tolerance: {:8.3} ms   final r = {r_fmu:.9}", a * 1e3);
     println!("  explicit RK4, fixed h = {} ms:     {:8.3} ms   final r = {r_rk4:.9}", rk4_h * 1e3, b * 1e3);
     println!("  ratio FMU / RK4 = {:.2}", a / b);
     println!("  DoubleTrack.fmu, same steer on both front wheels: {:8.3} ms   final r = {r_dt:.9}", d * 1e3);

@@ -14,7 +14,8 @@
 //! step, which follows a linear transient exactly; (d) the FMU's ETDRK4
 //! (src/integrator/etd.rs: the wheel-speed rows of the Jacobian as its linear part) at 1 or
 //! 2 fixed steps and as the FMU runs it (error-controlled, RODAS4 where it refuses) at rtol
-//! 1e-6 and 1e-5; and the cost of one step of each method.
+//! 1e-6 and 1e-5, and at 1e-10, where the FMU uses RODAS4 instead; and the cost of one step
+//! of each method.
 //!
 //! It also prints RODAS4's stability function R(z) against exp(z) at z = h lambda of the
 //! wheel-slip mode: at h = 10 ms and 20 m/s straight, z is about -9.2, where R(z) = 0.12
@@ -323,7 +324,7 @@ fn main() {
             }));
             print!("  {k}: {err:7.1e}");
         }
-        for rtol in [1e-6, 1e-5] {
+        for rtol in [1e-6, 1e-5, 1e-10] {
             let (mut e, mut r, mut fallbacks) = (exponential(rtol), integrator(rtol), 0);
             let (err, _) = worst(&reference, &run_with(&m, |sys, x, t0, t1| fmu_step(&mut e, &mut r, &mut fallbacks, sys, x, t0, t1)));
             let per = (e.stats.steps + e.stats.rejected) as f64 / (m.t_end / DT);

@@ -1,6 +1,7 @@
 //! The one implementation of [`Model`] for every ODE model: a model implements
 //! [`OdeModel`] (its states, inputs and a right-hand side generic over the scalar) and
-//! [`OdeFmu`] gives it co-simulation with RODAS4, model exchange, FMU state snapshots and
+//! [`OdeFmu`] gives it co-simulation (ETDRK4 for models with stiff states, RODAS4), model
+//! exchange, FMU state snapshots and
 //! serialization, exact directional derivatives and input/output derivatives.
 //!
 //! Dual numbers do all differentiation:
@@ -118,8 +119,8 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> OdeSystem<N> for Ramp<
 
 /// Below this relative tolerance co-simulation uses RODAS4 alone: the exponential
 /// integrator's second-order error estimate makes its step count grow as `rtol^(-1/3)`
-/// (at 1e-10 it takes 20 to 40 steps per 10 ms and exceeds its step limit; `cargo bench
-/// --bench step_floor`).
+/// (at 1e-10 it tries 20 to 24 steps per 10 ms and gives up on many communication steps;
+/// `cargo bench --bench step_floor`).
 pub const EXPONENTIAL_MIN_RTOL: f64 = 1e-8;
 
 /// Communication steps for which the exponential integrator rests after it gave a call
