@@ -37,7 +37,7 @@
 
 use nalgebra::SVector;
 
-use super::rodas4::{Failure, OdeSystem, Stats};
+use super::rodas4::{error_norm, Failure, OdeSystem, Stats};
 
 /// Largest `|J_ii| (t1 - t0)` over the explicitly treated states that a call accepts: well
 /// inside the real stability interval of a fourth-order explicit method (-2.78).
@@ -226,12 +226,7 @@ impl<const N: usize> Etdrk4<N> {
             let err = if all_finite(&y_new).is_some() {
                 f64::INFINITY
             } else {
-                let mut worst: f64 = 0.0;
-                for i in 0..N {
-                    let sk = self.atol[i] + self.rtol * self.rtol_weight[i] * yn[i].abs().max(y_new[i].abs());
-                    worst = worst.max(((y_new[i] - sc[i]) / sk).abs());
-                }
-                worst
+                error_norm(&(y_new - sc), &yn, &y_new, self.rtol, &self.atol, &self.rtol_weight)
             };
             if err <= 1.0 {
                 self.stats.steps += 1;

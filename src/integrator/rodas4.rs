@@ -195,17 +195,29 @@ fn all_finite<const N: usize>(v: &SVector<f64, N>) -> Option<usize> {
     v.iter().position(|x| !x.is_finite())
 }
 
+/// Weighted max norm of the error estimate `e` of a step from `y0` to `y1`: every
+/// component within its own tolerance `atol_i + rtol w_i max(|y0_i|, |y1_i|)`. (An RMS
+/// norm lets one component carry sqrt(N) times its tolerance, which the wheel-slip outputs
+/// magnify.) Shared by both integrators.
+pub(crate) fn error_norm<const N: usize>(
+    e: &SVector<f64, N>,
+    y0: &SVector<f64, N>,
+    y1: &SVector<f64, N>,
+    rtol: f64,
+    atol: &SVector<f64, N>,
+    rtol_weight: &SVector<f64, N>,
+) -> f64 {
+    let mut worst: f64 = 0.0;
+    for i in 0..N {
+        let sk = atol[i] + rtol * rtol_weight[i] * y0[i].abs().max(y1[i].abs());
+        worst = worst.max((e[i] / sk).abs());
+    }
+    worst
+}
+
 impl<const N: usize> Rodas4<N> {
-    /// Weighted max norm of the error estimate `e`: every component within its own
-    /// tolerance `atol_i + rtol w_i max(|y0_i|, |y1_i|)`. (An RMS norm lets one component
-    /// carry sqrt(N) times its tolerance, which the wheel-slip outputs magnify.)
     fn error_norm(&self, e: &SVector<f64, N>, y0: &SVector<f64, N>, y1: &SVector<f64, N>) -> f64 {
-        let mut worst: f64 = 0.0;
-        for i in 0..N {
-            let sk = self.atol[i] + self.rtol * self.rtol_weight[i] * y0[i].abs().max(y1[i].abs());
-            worst = worst.max((e[i] / sk).abs());
-        }
-        worst
+        error_norm(e, y0, y1, self.rtol, &self.atol, &self.rtol_weight)
     }
 
     /// Integrates `y` from `t0` to exactly `t1`. On success `y` holds the state at `t1`;
