@@ -1,5 +1,6 @@
 //! The stepping paths allocate nothing: a counting global allocator watches 1000
-//! co-simulation steps (inputs held and ramped) and 1000 model-exchange evaluations.
+//! co-simulation steps (inputs held and ramped, the exponential integrator), 200 at
+//! tolerance 1e-10 (RODAS4) and 1000 model-exchange evaluations.
 //! One test function, so that no other test thread allocates meanwhile.
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -80,6 +81,22 @@ fn stepping_and_model_exchange_evaluations_do_not_allocate() {
     }
     let after = ALLOCS.load(Ordering::SeqCst);
     assert_eq!(after - before, 0, "heap allocations during 1000 ramped communication steps");
+    unsafe { fmi2FreeInstance(c) };
+
+    // Tolerance 1e-10: RODAS4 instead of the exponential integrator.
+    let c = unsafe { fmi2Instantiate(c"car".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0) };
+    assert_eq!(unsafe { fmi2SetupExperiment(c, 1, 1e-10, 0.0, 0, 0.0) }, 0);
+    assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0);
+    let before = ALLOCS.load(Ordering::SeqCst);
+    for k in 0..200 {
+        let t = k as f64 * 0.01;
+        let delta = 0.03 * (3.0 * t).sin();
+        assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &delta) }, 0);
+        assert_eq!(unsafe { fmi2DoStep(c, t, 0.01, 1) }, 0);
+    }
+    let after = ALLOCS.load(Ordering::SeqCst);
+    assert_eq!(after - before, 0, "heap allocations during 200 RODAS4 communication steps");
     unsafe { fmi2FreeInstance(c) };
 
     // Model exchange: what an integrator calls per step.

@@ -32,8 +32,13 @@
 //! to an implicit method when a call takes more than `max_steps`.
 //!
 //! Error estimate: `y1 - c`, the difference to the last stage, a second-order approximation
-//! of the same point; the step-size exponent is therefore 1/3. Everything is fixed-size on
-//! the stack: nothing is allocated per step.
+//! of the same point; the step-size exponent is therefore 1/3. In a stiff row whose forcing
+//! changes in time (an input ramped by `fmi2SetRealInputDerivatives`), `c` lags the
+//! quasi-steady value by about `n'/c_i^2` whatever the step size, so the estimate stays
+//! above the true error there and the steps are smaller than they need be (a ramped drive
+//! torque at 400 N m/s: about 17 steps per 10 ms against 4 held); the results stay
+//! accurate, and at worst the call goes to RODAS4. An embedded pair would fix both. Everything
+//! is fixed-size on the stack: nothing is allocated per step.
 
 use nalgebra::SVector;
 

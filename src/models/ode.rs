@@ -263,32 +263,29 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N,
         let mut y = SVector::from(y);
         // The exponential integrator first, where the model has one and the tolerance
         // suits it; RODAS4 for the call when it gives up (the state is then unchanged).
+        // Everything below works on copies and is committed only when the step succeeded,
+        // so that a failed step leaves the instance as it was.
+        let mut exponential = self.exponential.clone();
+        let (mut fallbacks, mut rest_left, mut backoff) = (self.fallbacks, self.rest_left, self.backoff);
         let mut done = false;
-        if !M::STIFF.is_empty() && self.exponential.rtol >= EXPONENTIAL_MIN_RTOL {
-            if self.rest_left > 0 {
-                self.rest_left -= 1;
+        if !M::STIFF.is_empty() && exponential.rtol >= EXPONENTIAL_MIN_RTOL {
+            if rest_left > 0 {
+                rest_left -= 1;
             } else {
-                let mut e = self.exponential.clone();
                 let mut ye = y;
-                match e.integrate(&sys, &mut ye, t, t + h, M::STIFF) {
-                    Ok(()) => {
-                        (y, done, self.backoff) = (ye, true, 0);
-                        self.exponential = e;
-                    }
+                match exponential.integrate(&sys, &mut ye, t, t + h, M::STIFF) {
+                    Ok(()) => (y, done, backoff) = (ye, true, 0),
                     // Refused before any step (one Jacobian spent): RODAS4 for this call.
-                    Err(Failure::ExplicitPartStiff { .. }) => {
-                        self.exponential.stats = e.stats;
-                        self.fallbacks += 1;
-                    }
+                    Err(Failure::ExplicitPartStiff { .. }) => fallbacks += 1,
+                    // Gave up: RODAS4 for this call, and a rest for the next ones.
                     Err(_) => {
-                        // Its work counts; its state stays as before the call, and it
-                        // rests for a while.
-                        self.exponential.stats = e.stats;
-                        self.fallbacks += 1;
-                        self.backoff = (self.backoff * 2).clamp(1, EXPONENTIAL_MAX_BACKOFF);
-                        self.rest_left = self.backoff;
+                        fallbacks += 1;
+                        backoff = (backoff * 2).clamp(1, EXPONENTIAL_MAX_BACKOFF);
+                        rest_left = backoff;
                     }
                 }
+                // On failure its proposals are as before (integrate's contract) and its
+                // counters include the work spent.
             }
         }
         let mut ig = self.integrator.clone();
@@ -299,6 +296,8 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N,
         M::from_basis(&mut x);
         self.x = x;
         self.integrator = ig;
+        self.exponential = exponential;
+        (self.fallbacks, self.rest_left, self.backoff) = (fallbacks, rest_left, backoff);
         // A ramped input ends the step at its ramp's end value, and keeps ramping with
         // the same derivative until the master sets a new value or derivative.
         if sys.ramped() {
