@@ -35,10 +35,10 @@
 //! of the same point; the step-size exponent is therefore 1/3. In a stiff row whose forcing
 //! changes in time (an input ramped by `fmi2SetRealInputDerivatives`), `c` lags the
 //! quasi-steady value by about `n'/c_i^2` whatever the step size, so the estimate stays
-//! above the true error there and the steps are smaller than they need be (a ramped drive
-//! torque at 400 N m/s: about 17 steps per 10 ms against 4 held); the results stay
-//! accurate, and at worst the call goes to RODAS4. An embedded pair would fix both. Everything
-//! is fixed-size on the stack: nothing is allocated per step.
+//! above the true error there, and the steps are several times smaller than they need be
+//! (a ramped drive torque); the results stay accurate, and at worst the call goes to
+//! RODAS4. An embedded pair would fix this. Everything is fixed-size on the stack: nothing
+//! is allocated per step.
 
 use nalgebra::SVector;
 
