@@ -40,9 +40,9 @@
 //! RODAS4. An embedded pair would fix this. Everything is fixed-size on the stack: nothing
 //! is allocated per step.
 
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
-use super::rodas4::{error_norm, Failure, OdeSystem, Stats};
+use super::rodas4::{error_norm, first_non_finite, non_finite_row, Failure, OdeSystem, Stats};
 
 /// Largest `|J_ii| (t1 - t0)` over the explicitly treated states that a call accepts: well
 /// inside the real stability interval of a fourth-order explicit method (-2.78).
@@ -165,11 +165,17 @@ impl<const N: usize> Default for Etdrk4<N> {
     }
 }
 
-fn all_finite<const N: usize>(v: &SVector<f64, N>) -> Option<usize> {
-    v.iter().position(|x| !x.is_finite())
-}
-
 impl<const N: usize> Etdrk4<N> {
+    /// `(f, J)` at `(t, y)`, counted, or the component that is not finite.
+    fn checked_jacobian<S: OdeSystem<N>>(&mut self, sys: &S, t: f64, y: &SVector<f64, N>) -> Result<(SVector<f64, N>, SMatrix<f64, N, N>), Failure> {
+        let (f, j) = sys.jacobian(t, y);
+        self.stats.jac_evals += 1;
+        match non_finite_row(&f, &j) {
+            Some(component) => Err(Failure::NonFinite { t, component }),
+            None => Ok((f, j)),
+        }
+    }
+
     /// Integrates `y` from `t0` to exactly `t1` with the rows of `stiff` as the linear part.
     /// On success `y` holds the state at `t1`; on failure `y` and the step-size proposals
     /// are unchanged, and the counters include the work spent.
@@ -177,11 +183,7 @@ impl<const N: usize> Etdrk4<N> {
         if t1 <= t0 {
             return Ok(());
         }
-        let (f0, j) = sys.jacobian(t0, y);
-        self.stats.jac_evals += 1;
-        if let Some(i) = all_finite(&f0).or_else(|| j.iter().position(|x| !x.is_finite()).map(|p| p % N)) {
-            return Err(Failure::NonFinite { t: t0, component: i });
-        }
+        let (f0, j) = self.checked_jacobian(sys, t0, y)?;
         // The explicit part must stay within an explicit method's reach over the interval,
         // or the steps shrink to its stability limit (at low speed, the floored slip
         // denominators make the body's own rates stiff): a cheap refusal instead.
@@ -228,7 +230,7 @@ impl<const N: usize> Etdrk4<N> {
             let nab = na + nb;
             // y1 = y + h [phi1 (A y + n0) + phi2 (2 (na + nb) - 3 n0 - nc) + 4 phi3 (n0 - (na + nb) + nc)]
             let y_new = yn + (p(1, &(a.apply(&yn) + fn0)) + p(2, &(nab * 2.0 - fn0 * 3.0 - nc)) + p(3, &((fn0 - nab + nc) * 4.0))) * hs;
-            let err = if all_finite(&y_new).is_some() {
+            let err = if first_non_finite(&y_new).is_some() {
                 f64::INFINITY
             } else {
                 error_norm(&(y_new - sc), &yn, &y_new, self.rtol, &self.atol, &self.rtol_weight)
@@ -254,11 +256,7 @@ impl<const N: usize> Etdrk4<N> {
                 // A taken at an earlier point may have missed a change of the stiff
                 // rates (a wheel that starts to stick): take it anew here.
                 if a_at != t {
-                    let (f, j) = sys.jacobian(t, &yn);
-                    self.stats.jac_evals += 1;
-                    if let Some(i) = all_finite(&f).or_else(|| j.iter().position(|x| !x.is_finite()).map(|p| p % N)) {
-                        return Err(Failure::NonFinite { t, component: i });
-                    }
+                    let (f, j) = self.checked_jacobian(sys, t, &yn)?;
                     a = StiffRows::new(&j, stiff, t)?;
                     fn0 = f - a.apply(&yn);
                     a_at = t;

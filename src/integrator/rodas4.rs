@@ -191,8 +191,14 @@ impl<const N: usize> Default for Rodas4<N> {
     }
 }
 
-fn all_finite<const N: usize>(v: &SVector<f64, N>) -> Option<usize> {
+/// Position of the first non-finite component of `v`, if any.
+pub(crate) fn first_non_finite<const N: usize>(v: &SVector<f64, N>) -> Option<usize> {
     v.iter().position(|x| !x.is_finite())
+}
+
+/// The state component whose derivative or Jacobian row is not finite, if any.
+pub(crate) fn non_finite_row<const N: usize>(f: &SVector<f64, N>, j: &SMatrix<f64, N, N>) -> Option<usize> {
+    first_non_finite(f).or_else(|| j.iter().position(|x| !x.is_finite()).map(|p| p % N))
 }
 
 /// Weighted max norm of the error estimate `e` of a step from `y0` to `y1`: every
@@ -255,13 +261,13 @@ impl<const N: usize> Rodas4<N> {
                 None => {
                     let (f0, j) = sys.jacobian(t, &yn);
                     self.stats.jac_evals += 1;
-                    if let Some(i) = all_finite(&f0).or_else(|| j.iter().position(|x| !x.is_finite()).map(|p| p % N)) {
+                    if let Some(i) = non_finite_row(&f0, &j) {
                         return Err(Failure::NonFinite { t, component: i });
                     }
                     let ft = sys.time_derivative(t, &yn);
                     if let Some(ft) = &ft {
                         self.stats.time_derivative_evals += 1;
-                        if let Some(i) = all_finite(ft) {
+                        if let Some(i) = first_non_finite(ft) {
                             return Err(Failure::NonFinite { t, component: i });
                         }
                     }
@@ -304,7 +310,7 @@ impl<const N: usize> Rodas4<N> {
             self.stats.rhs_evals += 5;
             steps_here += 1;
 
-            let err = if all_finite(&y_new).is_some() { f64::INFINITY } else { self.error_norm(&k6, &yn, &y_new) };
+            let err = if first_non_finite(&y_new).is_some() { f64::INFINITY } else { self.error_norm(&k6, &yn, &y_new) };
             if err <= 1.0 {
                 self.stats.steps += 1;
                 let after_rejection = reject_streak > 0;
