@@ -88,7 +88,7 @@ struct StiffRows<const N: usize> {
 }
 
 impl<const N: usize> StiffRows<N> {
-    fn new(j: &nalgebra::SMatrix<f64, N, N>, stiff: &[usize], t: f64) -> Result<StiffRows<N>, Failure> {
+    fn new(j: &SMatrix<f64, N, N>, stiff: &[usize], t: f64) -> Result<StiffRows<N>, Failure> {
         let mut r = StiffRows { k: stiff.len(), idx: [0; N], b: [SVector::zeros(); N], c: [0.0; N], ph: [[[0.0; 6]; N]; 2], h: f64::NAN };
         for (i, &w) in stiff.iter().enumerate() {
             r.idx[i] = w;
