@@ -12,7 +12,8 @@
 //!
 //! (c) The exponential Rosenbrock method exprb32 at 1 or 2 fixed steps per communication
 //! step, which follows a linear transient exactly; (d) the FMU's ETDRK4
-//! (src/integrator/etd.rs: the wheel-speed rows of the Jacobian as its linear part) at 1 or
+//! (src/integrator/etd.rs: the Jacobian's block of the body and wheel states as its linear
+//! part) at 1 or
 //! 2 fixed steps and as the FMU runs it (error-controlled, RODAS4 where it refuses) at rtol
 //! 1e-6 and 1e-5, and at 1e-10, where the FMU uses RODAS4 instead; and the cost of one step
 //! of each method.
@@ -26,9 +27,10 @@
 
 use nalgebra::{SMatrix, SVector};
 use vehicle_fmu::integrator::{Etdrk4, OdeSystem, Rodas4};
-use vehicle_fmu::models::single_track::{System, NOMINALS, RTOL_WEIGHTS};
+use vehicle_fmu::models::ode::OdeModel;
+use vehicle_fmu::models::single_track::{SingleTrack, System, NOMINALS, RTOL_WEIGHTS};
 use num_dual::Dual64;
-use vehicle_fmu::physics::single_track::{self as st, initial_state, s, Inputs, Params, N};
+use vehicle_fmu::physics::single_track::{self as st, initial_state, s, Inputs, Params, N, NU};
 
 fn cpu_seconds() -> f64 {
     let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
@@ -142,19 +144,21 @@ fn exprb32(sys: &System, x: &mut SVector<f64, N>, h: f64) {
     *x = u2 + phi3_times(&hj, &d2) * (2.0 * h);
 }
 
-const WHEELS: [usize; 2] = [s::OMEGA_F, s::OMEGA_R];
+/// The FMU's linear block: slow states 0..S, stiff S..S + W.
+const S: usize = <SingleTrack as OdeModel<N, NU>>::LINEAR_SLOW;
+const W: usize = <SingleTrack as OdeModel<N, NU>>::LINEAR_STIFF;
 
 /// The library's ETDRK4 as the FMU configures it, at `rtol` (`fixed`: accept every step).
-fn exponential(rtol: f64) -> Etdrk4<N> {
+fn exponential(rtol: f64) -> Etdrk4<N, S, W> {
     Etdrk4 { rtol, atol: SVector::from(NOMINALS) * rtol, rtol_weight: SVector::from(RTOL_WEIGHTS), ..Default::default() }
 }
 
 /// One communication step as the FMU takes it: ETDRK4, RODAS4 where ETDRK4 refuses or
 /// gives up (counted in `fallbacks`).
-fn fmu_step(e: &mut Etdrk4<N>, r: &mut Rodas4<N>, fallbacks: &mut u64, sys: &System, x: &mut SVector<f64, N>, t0: f64, t1: f64) {
+fn fmu_step(e: &mut Etdrk4<N, S, W>, r: &mut Rodas4<N>, fallbacks: &mut u64, sys: &System, x: &mut SVector<f64, N>, t0: f64, t1: f64) {
     let mut trial = e.clone();
     let mut y = *x;
-    if trial.integrate(sys, &mut y, t0, t1, &WHEELS).is_ok() {
+    if trial.integrate(sys, &mut y, t0, t1).is_ok() {
         (*e, *x) = (trial, y);
     } else {
         e.stats = trial.stats;
@@ -278,7 +282,7 @@ fn main() {
         let mut e = exponential(1e9);
         for _ in 0..reps {
             (e.h, e.h_first) = (DT * (1.0 + 1e-9), DT * (1.0 + 1e-9));
-            e.integrate(&sys, &mut x0.clone(), 0.0, DT, &WHEELS).unwrap();
+            e.integrate(&sys, &mut x0.clone(), 0.0, DT).unwrap();
         }
         let t3 = cpu_seconds();
         let us = |dt: f64| dt / reps as f64 * 1e6;
@@ -319,7 +323,7 @@ fn main() {
             let (err, _) = worst(&reference, &run_with(&m, |sys, x, t0, _| {
                 for i in 0..k {
                     (e.h, e.h_first) = (h * (1.0 + 1e-9), h * (1.0 + 1e-9));
-                    e.integrate(sys, x, t0 + i as f64 * h, t0 + (i + 1) as f64 * h, &WHEELS).unwrap();
+                    e.integrate(sys, x, t0 + i as f64 * h, t0 + (i + 1) as f64 * h).unwrap();
                 }
             }));
             print!("  {k}: {err:7.1e}");

@@ -3,6 +3,7 @@
 
 pub mod etd;
 pub mod lu;
+pub mod phi;
 pub mod rodas4;
 
 pub use etd::Etdrk4;

@@ -37,10 +37,13 @@ pub trait OdeModel<const N: usize, const NU: usize>: Clone + Send + 'static {
     const DERIVATIVES: [usize; N];
     /// Value-array positions of the continuous real inputs, in the order of `u`.
     const INPUTS: [usize; NU];
-    /// Positions, in the integrator's basis, of the stiff states whose Jacobian rows are
-    /// the linear part of the exponential integrator [`Etdrk4`]; no one of them may depend
-    /// on another. Empty (the default): co-simulation uses RODAS4 alone.
-    const STIFF: &'static [usize] = &[];
+    /// The exponential integrator's linear block (in the integrator's basis): the first
+    /// `LINEAR_SLOW` states, then `LINEAR_STIFF` states that carry the stiff modes; their
+    /// block of the Jacobian is [`Etdrk4`]'s linear part, and the states after them must
+    /// not be stiff. `LINEAR_STIFF = 0` (the default): co-simulation uses RODAS4 alone.
+    const LINEAR_SLOW: usize = 0;
+    /// See [`OdeModel::LINEAR_SLOW`].
+    const LINEAR_STIFF: usize = 0;
 
     /// The parameters as the value array holds them.
     fn from_values(values: &[f64]) -> Self;
@@ -144,11 +147,12 @@ fn read_stats(r: &mut Reader, whose: &str) -> Result<Stats, String> {
 }
 
 /// Any [`OdeModel`] behind the FMI layer.
-pub struct OdeFmu<M, const N: usize, const NU: usize> {
+pub struct OdeFmu<M, const N: usize, const NU: usize, const S: usize, const W: usize> {
     x: [f64; N],
     integrator: Rodas4<N>,
-    /// The exponential integrator of co-simulation, for models with [`OdeModel::STIFF`].
-    exponential: Etdrk4<N>,
+    /// The exponential integrator of co-simulation, for models with a linear block
+    /// (`S`, `W` = [`OdeModel::LINEAR_SLOW`], [`OdeModel::LINEAR_STIFF`], `W > 0`).
+    exponential: Etdrk4<N, S, W>,
     /// Calls given back to RODAS4, communication steps left to rest, the current rest.
     fallbacks: u64,
     rest_left: u64,
@@ -158,7 +162,7 @@ pub struct OdeFmu<M, const N: usize, const NU: usize> {
     _model: PhantomData<fn() -> M>,
 }
 
-impl<M, const N: usize, const NU: usize> Clone for OdeFmu<M, N, NU> {
+impl<M, const N: usize, const NU: usize, const S: usize, const W: usize> Clone for OdeFmu<M, N, NU, S, W> {
     fn clone(&self) -> Self {
         OdeFmu {
             x: self.x,
@@ -173,9 +177,10 @@ impl<M, const N: usize, const NU: usize> Clone for OdeFmu<M, N, NU> {
     }
 }
 
-impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> OdeFmu<M, N, NU> {
+impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const W: usize> OdeFmu<M, N, NU, S, W> {
     /// A model at rest with the given relative tolerance.
     pub fn new(rtol: f64) -> Self {
+        const { assert!(S == M::LINEAR_SLOW && W == M::LINEAR_STIFF, "S and W are the model's linear block") };
         let mut integrator = Rodas4::default();
         integrator.rtol = rtol;
         integrator.atol = SVector::from(M::NOMINALS) * rtol;
@@ -223,7 +228,7 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> OdeFmu<M, N, NU> {
     }
 }
 
-impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N, NU> {
+impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const W: usize> Model for OdeFmu<M, N, NU, S, W> {
     fn set_tolerance(&mut self, rtol: f64) {
         self.integrator.rtol = rtol;
         self.integrator.atol = SVector::from(M::NOMINALS) * rtol;
@@ -268,15 +273,15 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> Model for OdeFmu<M, N,
         let mut exponential = self.exponential.clone();
         let (mut fallbacks, mut rest_left, mut backoff) = (self.fallbacks, self.rest_left, self.backoff);
         let mut done = false;
-        if !M::STIFF.is_empty() && exponential.rtol >= EXPONENTIAL_MIN_RTOL {
+        if W > 0 && exponential.rtol >= EXPONENTIAL_MIN_RTOL {
             if rest_left > 0 {
                 rest_left -= 1;
             } else {
                 let mut ye = y;
-                match exponential.integrate(&sys, &mut ye, t, t + h, M::STIFF) {
+                match exponential.integrate(&sys, &mut ye, t, t + h) {
                     Ok(()) => (y, done, backoff) = (ye, true, 0),
                     // Refused before any step (one Jacobian spent): RODAS4 for this call.
-                    Err(Failure::ExplicitPartStiff { .. }) => fallbacks += 1,
+                    Err(Failure::ExplicitPartStiff { .. } | Failure::NotSeparated { .. }) => fallbacks += 1,
                     // Gave up: RODAS4 for this call, and a rest for the next ones.
                     Err(_) => {
                         fallbacks += 1;

@@ -90,9 +90,12 @@ impl OdeModel<N, NU> for SingleTrack {
     // The order of st::Inputs::from_array.
     const INPUTS: [usize; NU] =
         [idx::DELTA_F, idx::DELTA_R, idx::TAU_DRIVE_F, idx::TAU_BRAKE_F, idx::TAU_DRIVE_R, idx::TAU_BRAKE_R, idx::MU];
-    // The wheel speeds carry the stiff wheel-slip mode; neither's derivative depends on
-    // the other's speed (a test checks it on the Jacobian).
-    const STIFF: &'static [usize] = &[s::OMEGA_F, s::OMEGA_R];
+    // The body velocities and the yaw rate (slow), then the wheel speeds (the stiff
+    // wheel-slip mode): states 0..5, everything the slip mode couples to. The pose (x, y,
+    // psi) follows from them and feeds nothing back (a test checks it on the Jacobian), so
+    // it is integrated explicitly.
+    const LINEAR_SLOW: usize = 3;
+    const LINEAR_STIFF: usize = 2;
 
     fn from_values(values: &[f64]) -> Self {
         SingleTrack { p: params(values) }
@@ -166,19 +169,23 @@ mod tests {
     use super::*;
 
     #[test]
-    fn no_stiff_state_depends_on_another() {
-        // Etdrk4 needs the stiff rows' stiff block diagonal: each wheel's spin rate sees its
-        // own slip only. Driving, braking, sliding and stuck wheels, in a turn.
+    fn the_pose_feeds_nothing_back_and_has_no_rate_of_its_own() {
+        // Etdrk4 treats the states outside the leading LINEAR block explicitly: their own
+        // rates (d der(x_i)/d x_i, i >= LINEAR) must be zero, and the block's derivatives
+        // must not depend on them, so that the block is the whole stiff coupling. Driving,
+        // braking, sliding and stuck wheels, in a turn, at a non-zero heading.
         let p = Params::default();
+        let k = <SingleTrack as OdeModel<N, NU>>::LINEAR_SLOW + <SingleTrack as OdeModel<N, NU>>::LINEAR_STIFF;
+        assert_eq!((k, [s::VX, s::VY, s::R, s::OMEGA_F, s::OMEGA_R]), (5, [0, 1, 2, 3, 4]));
         for (v, beta, omega_scale, tau) in [(20.0, 0.0, 1.0, 0.0f64), (15.0, 0.05, 1.02, 500.0), (8.0, -0.1, 0.5, -800.0), (0.0, 0.0, 0.0, 0.0)] {
             let u = Inputs { delta_f: 0.05, tau_drive_r: tau.max(0.0), tau_brake_f: (-tau).max(0.0), mu: 1.0, ..Default::default() };
-            let mut x = st::initial_state(&p, &u, v, beta, 0.1, [0.0; 3]);
+            let mut x = st::initial_state(&p, &u, v, beta, 0.1, [3.0, -2.0, 0.7]);
             x[s::OMEGA_F] *= omega_scale;
             let (_, j) = System { p, u }.jacobian(&SVector::from(x));
-            for &w in SingleTrack::STIFF {
-                for &o in SingleTrack::STIFF {
-                    if o != w {
-                        assert_eq!(j[(w, o)], 0.0, "d(der state {w})/d(state {o}) at v = {v}");
+            for row in 0..N {
+                for col in k..N {
+                    if row < k || row == col {
+                        assert_eq!(j[(row, col)], 0.0, "d(der state {row})/d(state {col}) at v = {v}");
                     }
                 }
             }

@@ -1,0 +1,365 @@
+//! The phi functions of a small dense matrix, for the exponential integrator [`super::Etdrk4`].
+//!
+//! ```text
+//! phi_0(Z) = e^Z,   phi_{k+1}(Z) = sum_j Z^j / (j + k + 1)!,   so   Z phi_{k+1}(Z) = phi_k(Z) - I/k!
+//! ```
+//!
+//! Scaling and doubling (Skaflestad & Wright, Appl. Numer. Math. 59, 2009): `X = Z / 2^s`
+//! with `||X||_inf <= 1/2`, `phi_3(X)` by its Taylor series (Horner, 10 terms: the first
+//! omitted one is below `(1/2)^11 / 14! < 6e-15` of `phi_3(0) = 1/6`), `phi_2..0(X)` by the
+//! recurrence above, then `s` times
+//!
+//! ```text
+//! phi_k(2X) = 2^-k [phi_0(X) phi_k(X) + sum_{j=1..k} phi_j(X) / (k - j)!]
+//! ```
+//!
+//! (from `e^{2X} = e^X e^X` and the integral form of `phi_k`). The step before the last
+//! gives `phi(Z/2)`, which ETDRK4's half-step stages need. Fixed-size arrays: nothing is
+//! allocated.
+
+/// A `K x K` matrix, row-major.
+pub type Mat<const K: usize> = [[f64; K]; K];
+
+/// `a b` for an `R x I` and an `I x C` matrix.
+#[inline]
+pub fn mul<const R: usize, const I: usize, const C: usize>(a: &[[f64; I]; R], b: &[[f64; C]; I]) -> [[f64; C]; R] {
+    let mut c = [[0.0; C]; R];
+    for i in 0..R {
+        for l in 0..I {
+            let ail = a[i][l];
+            for j in 0..C {
+                c[i][j] += ail * b[l][j];
+            }
+        }
+    }
+    c
+}
+
+/// `a v` for an `R x C` matrix.
+#[inline]
+pub fn mul_vec<const R: usize, const C: usize>(a: &[[f64; C]; R], v: &[f64; C]) -> [f64; R] {
+    std::array::from_fn(|i| (0..C).map(|j| a[i][j] * v[j]).sum())
+}
+
+/// `a + x b`, element-wise, for two `R x C` matrices.
+#[inline]
+fn axpy<const R: usize, const C: usize>(a: &[[f64; C]; R], x: f64, b: &[[f64; C]; R]) -> [[f64; C]; R] {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] + x * b[i][j]))
+}
+
+/// `a + x b` for two vectors.
+#[inline]
+fn axpy_vec<const K: usize>(a: &[f64; K], x: f64, b: &[f64; K]) -> [f64; K] {
+    std::array::from_fn(|i| a[i] + x * b[i])
+}
+
+/// The inverse of a `K x K` matrix, `None` if it is singular or not finite.
+fn inverse<const K: usize>(a: &Mat<K>) -> Option<Mat<K>> {
+    let m = nalgebra::SMatrix::<f64, K, K>::from_fn(|i, j| a[i][j]);
+    let inv = m.try_inverse()?;
+    let r: Mat<K> = std::array::from_fn(|i| std::array::from_fn(|j| inv[(i, j)]));
+    r.iter().flatten().all(|x| x.is_finite()).then_some(r)
+}
+
+/// Largest absolute entry.
+fn amax<const R: usize, const C: usize>(a: &[[f64; C]; R]) -> f64 {
+    a.iter().flatten().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// `x a + y b + d I`, element-wise.
+#[inline]
+fn combine<const K: usize>(x: f64, a: &Mat<K>, y: f64, b: &Mat<K>, d: f64) -> Mat<K> {
+    let mut c = [[0.0; K]; K];
+    for i in 0..K {
+        for j in 0..K {
+            c[i][j] = x * a[i][j] + y * b[i][j];
+        }
+        c[i][i] += d;
+    }
+    c
+}
+
+/// `phi_0..3(Z)` and `phi_0..3(Z/2)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Phis<const K: usize> {
+    pub full: [Mat<K>; 4],
+    pub half: [Mat<K>; 4],
+}
+
+/// Number of Taylor terms of `phi_3(X)` for `||X||_inf <= 1/2` (module docs).
+const TERMS: usize = 10;
+
+/// `phi_0..3` of `Z` and of `Z/2`, or `None` if `Z` is not finite.
+pub fn phis<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
+    if z.iter().flatten().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let norm = z.iter().map(|row| row.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max);
+    // s >= 1 doublings, so that the one before the last gives Z/2.
+    let mut s = 1;
+    while norm / f64::powi(2.0, s) > 0.5 {
+        s += 1;
+    }
+    let scale = f64::powi(2.0, -s);
+    let x: Mat<K> = z.map(|row| row.map(|v| v * scale));
+    // 1/(j+3)! for j = 0..TERMS.
+    let mut inv = [0.0; TERMS + 1];
+    let mut f = 6.0;
+    for (j, c) in inv.iter_mut().enumerate() {
+        *c = 1.0 / f;
+        f *= (j + 4) as f64;
+    }
+    let zero = [[0.0; K]; K];
+    let mut p3 = combine(0.0, &zero, 0.0, &zero, inv[TERMS]);
+    for j in (0..TERMS).rev() {
+        p3 = combine(1.0, &mul(&x, &p3), 0.0, &zero, inv[j]);
+    }
+    let p2 = combine(1.0, &mul(&x, &p3), 0.0, &zero, 0.5);
+    let p1 = combine(1.0, &mul(&x, &p2), 0.0, &zero, 1.0);
+    let p0 = combine(1.0, &mul(&x, &p1), 0.0, &zero, 1.0);
+    let mut p = [p0, p1, p2, p3];
+    let mut half = p;
+    for step in 0..s {
+        if step + 1 == s {
+            half = p;
+        }
+        let [p0, p1, p2, p3] = p;
+        let q0 = mul(&p0, &p0);
+        let q1 = combine(0.5, &mul(&p0, &p1), 0.5, &p1, 0.0);
+        let q2 = combine(0.25, &mul(&p0, &p2), 0.25, &combine(1.0, &p1, 1.0, &p2, 0.0), 0.0);
+        let q3 = combine(0.125, &mul(&p0, &p3), 0.125, &combine(0.5, &p1, 1.0, &p2, 0.0), 0.0);
+        let q3 = combine(1.0, &q3, 0.125, &p3, 0.0);
+        p = [q0, q1, q2, q3];
+    }
+    Some(Phis { full: p, half })
+}
+
+/// A matrix `Z = [[D, E], [B, C]]` whose last `W` states are stiff (`C`) and whose first
+/// `S` are slow (`D`), split into its two invariant subspaces and their phi functions.
+///
+/// ```text
+/// Z = T U diag(P, Q) U^-1 T^-1,   T = [[I, 0], [L, I]],   U = [[I, M], [0, I]]
+/// B + C L - L D - L E L = 0       (Riccati: T^-1 Z T is block upper triangular)
+/// P = D + E L,  Q = C - L E
+/// P M - M Q + E = 0               (Sylvester: U^-1 (T^-1 Z T) U is block diagonal)
+/// ```
+///
+/// (multiply out `T U diag(P, Q) U^-1 T^-1` to check.) Both equations are solved by the
+/// fixed-point iterations `L <- C^-1 (L D + L E L - B)` from `L = -C^-1 B` and
+/// `M <- (P M + E) Q^-1` from `M = E Q^-1`, which contract by about `||D|| / ||C||`: the
+/// ratio of the slow rates to the stiff ones, 0.03 for the vehicle at 20 m/s. Then
+/// `phi_k(Z) = T U diag(phi_k(P), phi_k(Q)) U^-1 T^-1`, with the phi functions of two
+/// small blocks: `P` of small norm (no doubling beyond the one to `Z/2`) and the stiff
+/// `W x W` block `Q`. For the vehicle (S = 3, W = 2) this costs about a sixth of the phi
+/// functions of the whole 5 x 5 block.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Split<const S: usize, const W: usize> {
+    d: Mat<S>,
+    e: [[f64; W]; S],
+    b: [[f64; S]; W],
+    c: Mat<W>,
+    l: [[f64; S]; W],
+    m: [[f64; W]; S],
+    p: Mat<S>,
+    q: Mat<W>,
+    /// The step size `h` and `phi_0..3` of `h P` and `h Q` (and of half of them).
+    phis: Option<(f64, Phis<S>, Phis<W>)>,
+}
+
+/// Fixed-point iterations before [`Split::new`] gives up.
+const SPLIT_ITERATIONS: usize = 40;
+
+/// Iterates `x <- next(x)` until the change is below `1e-15` of `x`'s largest entry.
+fn fixed_point<const R: usize, const C: usize>(mut x: [[f64; C]; R], next: impl Fn(&[[f64; C]; R]) -> [[f64; C]; R]) -> Option<[[f64; C]; R]> {
+    for _ in 0..SPLIT_ITERATIONS {
+        let n = next(&x);
+        let change = amax(&axpy(&n, -1.0, &x));
+        x = n;
+        if !change.is_finite() {
+            return None;
+        }
+        if change <= 1e-15 * amax(&x) {
+            return Some(x);
+        }
+    }
+    None
+}
+
+impl<const S: usize, const W: usize> Split<S, W> {
+    /// The split of `Z = [[d, e], [b, c]]`, or `None` where the iterations do not converge
+    /// (the stiff and slow rates are not separated). Scaling `Z` by `h` leaves `L` and `M`
+    /// as they are, so one split serves every step size ([`Split::set_step`]).
+    pub fn new(d: &Mat<S>, e: &[[f64; W]; S], b: &[[f64; S]; W], c: &Mat<W>) -> Option<Self> {
+        let ci = inverse(c)?;
+        let l0 = mul(&ci, b).map(|r| r.map(|x| -x));
+        let l = fixed_point(l0, |l| mul(&ci, &axpy(&axpy(&mul(l, d), 1.0, &mul(&mul(l, e), l)), -1.0, b)))?;
+        let p = axpy(d, 1.0, &mul(e, &l));
+        let q = axpy(c, -1.0, &mul(&l, e));
+        let qi = inverse(&q)?;
+        let m = fixed_point(mul(e, &qi), |m| mul(&axpy(&mul(&p, m), 1.0, e), &qi))?;
+        Some(Split { d: *d, e: *e, b: *b, c: *c, l, m, p, q, phis: None })
+    }
+
+    /// `Z v`.
+    pub fn apply_z(&self, v_s: &[f64; S], v_w: &[f64; W]) -> ([f64; S], [f64; W]) {
+        (axpy_vec(&mul_vec(&self.d, v_s), 1.0, &mul_vec(&self.e, v_w)), axpy_vec(&mul_vec(&self.b, v_s), 1.0, &mul_vec(&self.c, v_w)))
+    }
+
+    /// Makes the phi functions those of `h Z`; `false` if they are not finite.
+    pub fn set_step(&mut self, h: f64) -> bool {
+        if self.phis.is_some_and(|(hp, _, _)| hp == h) {
+            return true;
+        }
+        let scaled = |a: &Mat<S>| a.map(|r| r.map(|x| x * h));
+        self.phis = match (phis(&scaled(&self.p)), phis(&self.q.map(|r| r.map(|x| x * h)))) {
+            (Some(p), Some(q)) => Some((h, p, q)),
+            _ => None,
+        };
+        self.phis.is_some()
+    }
+
+    /// `phi_k(h Z) (v_s, v_w)` (`half`: of `h Z/2`) for the `h` of [`Split::set_step`].
+    pub fn apply(&self, k: usize, half: bool, v_s: &[f64; S], v_w: &[f64; W]) -> ([f64; S], [f64; W]) {
+        let Some((_, ph_p, ph_q)) = &self.phis else { unreachable!("set_step comes first") };
+        let (p, q) = if half { (&ph_p.half[k], &ph_q.half[k]) } else { (&ph_p.full[k], &ph_q.full[k]) };
+        // T^-1, U^-1, the blocks, U, T.
+        let a_w = axpy_vec(v_w, -1.0, &mul_vec(&self.l, v_s));
+        let b_s = axpy_vec(v_s, -1.0, &mul_vec(&self.m, &a_w));
+        let c_s = mul_vec(p, &b_s);
+        let c_w = mul_vec(q, &a_w);
+        let d_s = axpy_vec(&c_s, 1.0, &mul_vec(&self.m, &c_w));
+        let d_w = axpy_vec(&c_w, 1.0, &mul_vec(&self.l, &d_s));
+        (d_s, d_w)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::SMatrix;
+
+    fn scalar_phis(z: f64) -> [f64; 4] {
+        // Closed forms where they do not cancel (|z| >= 0.5 here).
+        let e = z.exp();
+        [e, (e - 1.0) / z, (e - 1.0 - z) / (z * z), (e - 1.0 - z - z * z / 2.0) / (z * z * z)]
+    }
+
+    #[test]
+    fn a_diagonal_matrix_gives_the_scalar_functions() {
+        let d = [-900.0 * 0.01, -0.7, 0.9];
+        let mut z = [[0.0; 3]; 3];
+        for i in 0..3 {
+            z[i][i] = d[i];
+        }
+        let p = phis(&z).unwrap();
+        for i in 0..3 {
+            let (f, h) = (scalar_phis(d[i]), scalar_phis(d[i] / 2.0));
+            for k in 0..4 {
+                assert!((p.full[k][i][i] - f[k]).abs() <= 1e-13 * f[k].abs(), "phi_{k}({})", d[i]);
+                assert!((p.half[k][i][i] - h[k]).abs() <= 1e-13 * h[k].abs(), "phi_{k}({}/2)", d[i]);
+            }
+        }
+    }
+
+    /// A non-normal matrix like the vehicle's 10 ms Jacobian block: two stiff rates, large
+    /// couplings, a slow oscillatory part.
+    fn vehicle_like() -> Mat<5> {
+        [
+            [-0.03, 0.02, 0.1, 0.01, 0.012],
+            [0.0, -0.08, -0.2, 0.004, 0.003],
+            [0.0, 0.03, -0.09, 0.002, -0.001],
+            [12.5, 0.8, 0.3, -9.1, 0.0],
+            [12.0, -0.5, 0.2, 0.0, -8.0],
+        ]
+    }
+
+    #[test]
+    fn the_recurrence_holds_for_a_non_normal_matrix() {
+        // Z phi_{k+1}(Z) = phi_k(Z) - I/k!, at Z and Z/2: each relation ties two outputs
+        // the algorithm computes by different routes (Taylor series, then doublings).
+        let z = vehicle_like();
+        let p = phis(&z).unwrap();
+        let zh = z.map(|r| r.map(|v| v / 2.0));
+        let inv_fact = [1.0, 1.0, 0.5];
+        for (zz, ph) in [(&z, &p.full), (&zh, &p.half)] {
+            for k in 0..3 {
+                let lhs = mul(zz, &ph[k + 1]);
+                for i in 0..5 {
+                    for j in 0..5 {
+                        let rhs = ph[k][i][j] - if i == j { inv_fact[k] } else { 0.0 };
+                        // Rounding of the doublings: ||Z|| ~ 20 times a few ulps of entries <= 1.
+                        assert!((lhs[i][j] - rhs).abs() <= 1e-12, "k = {k}, ({i}, {j}): {} vs {rhs}", lhs[i][j]);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn phi0_is_the_matrix_exponential() {
+        let z = vehicle_like();
+        let p = phis(&z).unwrap();
+        let m = SMatrix::<f64, 5, 5>::from_fn(|i, j| z[i][j]);
+        let e = m.exp();
+        let eh = (m / 2.0).exp();
+        for i in 0..5 {
+            for j in 0..5 {
+                assert!((p.full[0][i][j] - e[(i, j)]).abs() <= 1e-12, "e^Z ({i}, {j})");
+                assert!((p.half[0][i][j] - eh[(i, j)]).abs() <= 1e-12, "e^(Z/2) ({i}, {j})");
+            }
+        }
+    }
+
+    /// The blocks of [`vehicle_like`]: slow 0..3, stiff 3..5.
+    fn blocks(z: &Mat<5>) -> (Mat<3>, [[f64; 2]; 3], [[f64; 3]; 2], Mat<2>) {
+        (
+            std::array::from_fn(|i| std::array::from_fn(|j| z[i][j])),
+            std::array::from_fn(|i| std::array::from_fn(|j| z[i][3 + j])),
+            std::array::from_fn(|i| std::array::from_fn(|j| z[3 + i][j])),
+            std::array::from_fn(|i| std::array::from_fn(|j| z[3 + i][3 + j])),
+        )
+    }
+
+    #[test]
+    fn the_split_gives_the_phi_functions_of_the_whole_block() {
+        // Two routes to phi_k(Z) v: the 5 x 5 Taylor series with seven doublings, and the
+        // invariant-subspace split with two small blocks.
+        let z = vehicle_like();
+        let (d, e, b, c) = blocks(&z);
+        // Split at Z / 2 and phi functions at h = 2: the split does not depend on the scale.
+        let half_z = |a: &[[f64; 3]; 3]| a.map(|r| r.map(|x| x / 2.0));
+        let mut split = Split::<3, 2>::new(&half_z(&d), &e.map(|r| r.map(|x| x / 2.0)), &b.map(|r| r.map(|x| x / 2.0)), &c.map(|r| r.map(|x| x / 2.0))).unwrap();
+        assert!(split.set_step(2.0));
+        let whole = phis(&z).unwrap();
+        for v in [[1.0, 0.0, 0.0, 0.0, 0.0], [0.3, -1.2, 0.5, 2.0, -0.7], [0.0, 0.0, 0.0, 0.0, 1.0]] {
+            for half in [false, true] {
+                for k in 0..4 {
+                    let (u_s, u_w) = split.apply(k, half, &[v[0], v[1], v[2]], &[v[3], v[4]]);
+                    let want = mul_vec(if half { &whole.half[k] } else { &whole.full[k] }, &v);
+                    let got = [u_s[0], u_s[1], u_s[2], u_w[0], u_w[1]];
+                    for i in 0..5 {
+                        assert!((got[i] - want[i]).abs() <= 1e-12, "phi_{k} (half: {half}) of {v:?}, row {i}: {} vs {}", got[i], want[i]);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_stiff_block_that_is_not_stiff_gives_no_split() {
+        // Stiff rates as slow as the slow block's and a strong coupling: no separation,
+        // the Riccati iteration diverges.
+        let mut z = vehicle_like();
+        z[3][3] = -0.02;
+        z[4][4] = 0.05;
+        let (d, e, b, c) = blocks(&z);
+        assert!(Split::<3, 2>::new(&d, &e, &b, &c).is_none());
+    }
+
+    #[test]
+    fn a_non_finite_matrix_gives_none() {
+        let mut z = vehicle_like();
+        z[3][3] = f64::NAN;
+        assert!(phis(&z).is_none());
+    }
+}
