@@ -5,7 +5,10 @@
 //! manoeuvre through DoubleTrack.fmu.
 //!
 //! Run: `cargo bench --bench sine_steer`. Reports CPU time per manoeuvre (process CPU
-//! clock, median of repetitions) and the ratio.
+//! clock, median of repetitions) and the ratio. With the argument `once` it runs the
+//! SingleTrack manoeuvre once at the default tolerance and prints its work, for repeatable
+//! instruction counts: `valgrind --tool=callgrind <the binary that cargo bench --bench
+//! sine_steer --no-run names> once`, then `callgrind_annotate --inclusive=yes` on its output.
 
 use std::ffi::{c_void, CString};
 
@@ -85,6 +88,11 @@ fn main() {
     };
     let cb = Fmi2CallbackFunctions { logger: Some(logger), allocate_memory: None, free_memory: None, step_finished: None, component_environment: std::ptr::null_mut() };
     let guid = CString::new(md::GUID).unwrap();
+    if std::env::args().any(|a| a == "once") {
+        let (r, s) = fmu_run(&cb, &guid, &[vr::DELTA_F], vr::R, None);
+        println!("SingleTrack.fmu, default tolerance: final r = {r:.9}; {} steps, {} rejected, {} RHS, {} Jacobians", s.steps, s.rejected, s.rhs_evals, s.jac_evals);
+        return;
+    }
     let guid_dt = CString::new(dt::GUID).unwrap();
     // RK4 is stable for h |lambda| < 2.78: lambda = -17,400/20 -> h < 3.2 ms; 2 ms is the
     // largest step dividing 10 ms that keeps a margin.

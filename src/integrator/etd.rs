@@ -1,5 +1,6 @@
 //! ETDRK4, the fourth-order exponential Runge-Kutta method of Cox & Matthews (J. Comput.
-//! Phys. 176, 2002), with the stiff states' rows of the Jacobian as its linear part.
+//! Phys. 176, 2002), with the Jacobian's block of the stiff states and the states they
+//! couple to as its linear part.
 //!
 //! For `y' = f(t, y)` split as `y' = A y + n(t, y)`, `n = f - A y`, one step is
 //!
@@ -12,10 +13,10 @@
 //!                    + (4 phi3 - phi2) n(t + h, c)]                 (phi_k = phi_k(hA))
 //! ```
 //!
-//! with `phi_0(z) = e^z`, `phi_{k+1}(z) = (phi_k(z) - 1/k!)/z`. It is exact for a linear
-//! system whose stiff part `A` carries: the wheel-slip transient that a held input's jump
-//! starts is followed exactly at any step size, where a Rosenbrock method must resolve it
-//! in small steps (`cargo bench --bench step_floor`).
+//! with `phi_0(z) = e^z`, `phi_{k+1}(z) = (phi_k(z) - 1/k!)/z`. It is exact for `y' = A y +
+//! b` with constant `b`: the wheel-slip transient that a held input's jump starts is
+//! followed exactly at any step size, where a Rosenbrock method must resolve it in small
+//! steps (`cargo bench --bench step_floor`).
 //!
 //! `A` is the leading block of `J = df/dy` over the states `0..S + W`, which the model
 //! orders first: `S` slow states, then `W` stiff ones (for SingleTrack the body velocities
@@ -31,9 +32,11 @@
 //! ([`Split`]), which needs the phi functions of an `S x S` and a `W x W` matrix only. The
 //! block holds the wheel-slip mode together with its coupling into the body's motion
 //! (`dv_x/dt` depends on the wheel speeds through the slip, and the wheel speeds on `v_x`):
-//! for a linear system the method is then exact, and on the benchmark's sine steer one
-//! 10 ms step is off by 1.2e-5 of a signal's range, where the wheel-speed rows alone (scalar
-//! phi functions, the previous design) left 8.6e-4 (`cargo bench --bench step_floor`).
+//! on the benchmark's sine steer one 10 ms step per communication step is off by 1.2e-5 of
+//! a signal's range, where the wheel-speed rows alone as `A` (scalar phi functions, the
+//! design before this one) left 8.6e-4, because the slip couples the wheel speeds into
+//! `dv_x/dt` with a large gain that the explicit part then carried (`cargo bench --bench
+//! step_floor`, here and at commit afd536a).
 //! Where the split does not exist (the wheel rates are not stiff against the body's) a call
 //! is refused ([`Failure::NotSeparated`]); the states outside the block must stay within the
 //! reach of an explicit method at the step size ([`EXPLICIT_REACH`], else
@@ -46,10 +49,12 @@
 //!
 //! Error estimate: `y1 - c`, the difference to the last stage, a second-order approximation
 //! of the same point; the step-size exponent is therefore 1/3. It overstates the error
-//! where the solution is smooth, but it sees the transient after an input's jump, which an
-//! embedded estimate from the FSAL stage `n(t + h, y1)` missed (measured: that estimate
-//! accepted one step per 10 ms on the mu drop whatever the tolerance, 5.7e-5 of F_x_f's
-//! range off). Everything is fixed-size on the stack: nothing is allocated per step.
+//! where the solution is smooth (the benchmark takes 1.4 steps per communication step at
+//! 1e-6 where one meets the bound), but it sees the error made inside the transient after
+//! an input's jump. An embedded estimate from the FSAL stage, `h (4 phi3 - phi2)(hA)
+//! (n(t + h, c) - n(t + h, y1))`, compares two points after the transient has decayed
+//! (`e^{h lambda / 2}` is about 1e-2 at 10 ms) and misses it. Everything is fixed-size on
+//! the stack: nothing is allocated per step.
 
 use nalgebra::{SMatrix, SVector};
 

@@ -86,7 +86,7 @@ pub struct Phis<const K: usize> {
     pub half: [Mat<K>; 4],
 }
 
-/// Number of Taylor terms of `phi_3(X)` for `||X||_inf <= 1/2` (module docs).
+/// Most Taylor terms of `phi_3(X)`, those for `||X||_inf = 1/2` (module docs).
 const TERMS: usize = 10;
 
 /// `phi_0..3` of `Z` and of `Z/2`, or `None` if `Z` is not finite.
@@ -103,15 +103,22 @@ pub fn phis<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
     let scale = f64::powi(2.0, -s);
     let x: Mat<K> = z.map(|row| row.map(|v| v * scale));
     // 1/(j+3)! for j = 0..TERMS.
-    let mut inv = [0.0; TERMS + 1];
+    let mut inv = [0.0; TERMS + 2];
     let mut f = 6.0;
     for (j, c) in inv.iter_mut().enumerate() {
         *c = 1.0 / f;
         f *= (j + 4) as f64;
     }
+    // Fewer terms where X is smaller: the first omitted one, ||X||^(m+1)/(m+4)!, below
+    // 1e-16 (= inv[m + 1] ||X||^(m+1)).
+    let xn = norm * scale;
+    let mut terms = 1;
+    while terms < TERMS && inv[terms + 1] * xn.powi(terms as i32 + 1) > 1e-16 {
+        terms += 1;
+    }
     let zero = [[0.0; K]; K];
-    let mut p3 = combine(0.0, &zero, 0.0, &zero, inv[TERMS]);
-    for j in (0..TERMS).rev() {
+    let mut p3 = combine(0.0, &zero, 0.0, &zero, inv[terms]);
+    for j in (0..terms).rev() {
         p3 = combine(1.0, &mul(&x, &p3), 0.0, &zero, inv[j]);
     }
     let p2 = combine(1.0, &mul(&x, &p3), 0.0, &zero, 0.5);

@@ -196,6 +196,11 @@ pub(crate) fn first_non_finite<const N: usize>(v: &SVector<f64, N>) -> Option<us
 
 /// The state component whose derivative or Jacobian row is not finite, if any.
 pub(crate) fn non_finite_row<const N: usize>(f: &SVector<f64, N>, j: &SMatrix<f64, N, N>) -> Option<usize> {
+    // A NaN or infinity makes the sum NaN or infinite; a finite sum clears all (the search
+    // runs only when the sum is not finite, which an overflow alone may also cause).
+    if (f.sum() + j.sum()).is_finite() {
+        return None;
+    }
     first_non_finite(f).or_else(|| j.iter().position(|x| !x.is_finite()).map(|p| p % N))
 }
 

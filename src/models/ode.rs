@@ -13,7 +13,7 @@
 use std::marker::PhantomData;
 
 use nalgebra::{SMatrix, SVector};
-use num_dual::{Dual64, DualSVec64};
+use num_dual::{Derivative, Dual64, DualSVec64};
 
 use super::wire::{Reader, Writer};
 use super::Model;
@@ -104,8 +104,19 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> OdeSystem<N> for Ramp<
         SVector::from(eval_in_basis(self.model, &(*y).into(), &self.u_at(t)))
     }
     fn jacobian(&self, t: f64, y: &SVector<f64, N>) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
+        // num_dual::jacobian's seeding, with the result read straight into (f, J).
         let u: [DualSVec64<N>; NU] = lift(&self.u_at(t));
-        num_dual::jacobian(|x: SVector<DualSVec64<N>, N>| SVector::from(eval_in_basis(self.model, &x.into(), &u)), y)
+        let x: [DualSVec64<N>; N] = std::array::from_fn(|i| DualSVec64::new(y[i], Derivative::some(SVector::from_fn(|r, _| if r == i { 1.0 } else { 0.0 }))));
+        let fx = eval_in_basis(self.model, &x, &u);
+        let mut j = SMatrix::<f64, N, N>::zeros();
+        for (i, fi) in fx.iter().enumerate() {
+            if let Some(row) = &fi.eps.0 {
+                for (k, &d) in row.iter().enumerate() {
+                    j[(i, k)] = d;
+                }
+            }
+        }
+        (SVector::from(fx.map(|fi| fi.re)), j)
     }
     fn time_derivative(&self, t: f64, y: &SVector<f64, N>) -> Option<SVector<f64, N>> {
         if !self.ramped() {
