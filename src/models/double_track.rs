@@ -137,6 +137,12 @@ impl OdeModel<N, NU> for DoubleTrack {
         idx::PSI,
     ];
     const DERIVATIVES: [usize; N] = md::DERIVATIVES;
+    // The body's velocities, yaw, roll and pitch rates and angles (slow), then the four
+    // wheel speeds (stiff): states 0..11 in the half-sum/difference basis. The pose (x, y,
+    // psi) feeds nothing back (a test checks it on the Jacobian) and is integrated
+    // explicitly.
+    const LINEAR_SLOW: usize = 7;
+    const LINEAR_STIFF: usize = 4;
     // The order of dt::Inputs::from_array.
     const INPUTS: [usize; NU] = [
         idx::DELTA_FL,
@@ -261,6 +267,34 @@ mod tests {
         let v: Vec<f64> = md::VARIABLES.iter().map(|v| v.start.unwrap_or(0.0)).collect();
         assert_eq!(params(&v), Params::default());
         assert_eq!(inputs(&v), Inputs::default());
+    }
+
+    #[test]
+    fn the_pose_feeds_nothing_back_and_has_no_rate_of_its_own() {
+        // Etdrk4 treats the states after the linear block explicitly (as for SingleTrack):
+        // their own rates must be zero and the block must not depend on them. In the
+        // integrator's basis, driving, braking and in a turn at a non-zero heading.
+        use crate::integrator::OdeSystem;
+        use crate::models::ode::Ramp;
+        use nalgebra::SVector;
+        let v: Vec<f64> = md::VARIABLES.iter().map(|v| v.start.unwrap_or(0.0)).collect();
+        let model = DoubleTrack::from_values(&v);
+        let k = <DoubleTrack as OdeModel<N, NU>>::LINEAR_SLOW + <DoubleTrack as OdeModel<N, NU>>::LINEAR_STIFF;
+        assert_eq!((k, s::OMEGA + 4), (11, 11));
+        for (speed, tau_drive, tau_brake) in [(20.0, 0.0, 0.0), (15.0, 300.0, 0.0), (8.0, 0.0, 900.0)] {
+            let u = Inputs { delta: [0.05, 0.05, 0.0, 0.0], tau_drive: [0.0, 0.0, tau_drive, tau_drive], tau_brake: [tau_brake; 4], mu: [1.0; 4] };
+            let mut x = dt::initial_state(&model.p, &u, speed, 0.03, 0.1, [3.0, -2.0, 0.7], [0.01, 0.02, -0.01, 0.03]);
+            DoubleTrack::to_basis(&mut x);
+            let sys = Ramp { model: &model, t0: 0.0, u0: u.to_array(), du: [0.0; NU] };
+            let (_, j) = sys.jacobian(0.0, &SVector::from(x));
+            for row in 0..N {
+                for col in k..N {
+                    if row < k || row == col {
+                        assert_eq!(j[(row, col)], 0.0, "d(der state {row})/d(state {col}) at v = {speed}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]
