@@ -147,15 +147,16 @@ fn exprb32(sys: &System, x: &mut SVector<f64, N>, h: f64) {
 /// The FMU's linear block: slow states 0..S, stiff S..S + W.
 const S: usize = <SingleTrack as OdeModel<N, NU>>::LINEAR_SLOW;
 const W: usize = <SingleTrack as OdeModel<N, NU>>::LINEAR_STIFF;
+const K: usize = S + W;
 
 /// The library's ETDRK4 as the FMU configures it, at `rtol` (`fixed`: accept every step).
-fn exponential(rtol: f64) -> Etdrk4<N, S, W> {
+fn exponential(rtol: f64) -> Etdrk4<N, S, W, K> {
     Etdrk4 { rtol, atol: SVector::from(NOMINALS) * rtol, rtol_weight: SVector::from(RTOL_WEIGHTS), ..Default::default() }
 }
 
 /// One communication step as the FMU takes it: ETDRK4, RODAS4 where ETDRK4 refuses or
 /// gives up (counted in `fallbacks`).
-fn fmu_step(e: &mut Etdrk4<N, S, W>, r: &mut Rodas4<N>, fallbacks: &mut u64, sys: &System, x: &mut SVector<f64, N>, t0: f64, t1: f64) {
+fn fmu_step(e: &mut Etdrk4<N, S, W, K>, r: &mut Rodas4<N>, fallbacks: &mut u64, sys: &System, x: &mut SVector<f64, N>, t0: f64, t1: f64) {
     let mut trial = e.clone();
     let mut y = *x;
     if trial.integrate(sys, &mut y, t0, t1).is_ok() {

@@ -30,10 +30,10 @@ fn sine_steer(tolerance: Option<f64>) -> Stats {
 #[test]
 fn default_tolerance_runs_the_exponential_integrator_alone() {
     let s = sine_steer(None);
-    // Measured 1,392 steps and none rejected (README, `cargo bench --bench sine_steer`):
-    // one step per call, two where the proposal falls below 10 ms; the wheel-speed rows
-    // alone as the linear part needed 2,576, RODAS4 5,041 for the same bound.
-    assert!((1300..=1500).contains(&s.steps), "{s:?}");
+    // Measured 1,275 steps and 7 rejected (README, `cargo bench --bench sine_steer`): one
+    // step per call, two where the proposal falls below 10 ms; the wheel-speed rows alone
+    // as the linear part needed 2,576, RODAS4 5,041 for the same bound.
+    assert!((1150..=1400).contains(&s.steps), "{s:?}");
     assert!(s.rejected * 100 <= s.steps, "more than 1 % rejected: {s:?}");
     assert_eq!((s.fallbacks, s.lu), (0, 0), "RODAS4 did some of the work: {s:?}");
     // One Jacobian (for A) per call; 3 right-hand sides per attempt and one more after

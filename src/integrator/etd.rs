@@ -18,38 +18,41 @@
 //! followed exactly at any step size, where a Rosenbrock method must resolve it in small
 //! steps (`cargo bench --bench step_floor`).
 //!
-//! `A` is the leading block of `J = df/dy` over the states `0..S + W`, which the model
-//! orders first: `S` slow states, then `W` stiff ones (for SingleTrack the body velocities
-//! and the yaw rate, then the two wheel speeds). It is taken once per call and again after
-//! a rejection, and is zero elsewhere: the other states (the pose) are treated explicitly.
-//! With `Z` that block,
+//! `A` is the leading block of `J = df/dy` over the states `0..K`, `K = S + W`, which the
+//! model orders first: `S` slow states, then `W` stiff ones (for SingleTrack the body
+//! velocities and the yaw rate, then the two wheel speeds). It is taken once per call, and
+//! again at a later point of the call where a step is rejected or the steps have shrunk
+//! to a quarter of the first one tried with it; it is zero elsewhere: the other states
+//! (the pose) are treated explicitly. With `Z` that block,
 //!
 //! ```text
 //! A = [[Z, 0], [0, 0]]   and   phi_k(tau A) = [[phi_k(tau Z), 0], [0, I/k!]]
 //! ```
 //!
 //! and `phi_k(tau Z)` from the split of `Z` into its slow and stiff invariant subspaces
-//! ([`Split`]), which needs the phi functions of an `S x S` and a `W x W` matrix only. The
-//! block holds the wheel-slip mode together with its coupling into the body's motion
-//! (`dv_x/dt` depends on the wheel speeds through the slip, and the wheel speeds on `v_x`):
-//! on the benchmark's sine steer one 10 ms step per communication step is off by 1.2e-5 of
-//! a signal's range, where the wheel-speed rows alone as `A` (scalar phi functions, the
-//! design before this one) left 8.6e-4, because the slip couples the wheel speeds into
-//! `dv_x/dt` with a large gain that the explicit part then carried (`cargo bench --bench
-//! step_floor`, here and at commit afd536a).
-//! Where the split does not exist (the wheel rates are not stiff against the body's) a call
-//! is refused ([`Failure::NotSeparated`]); the states outside the block must stay within the
-//! reach of an explicit method at the step size ([`EXPLICIT_REACH`], else
-//! [`Failure::ExplicitPartStiff`]); and a caller falls back to an implicit method when a call
-//! takes more than `max_steps`.
+//! ([`Split`]), which needs the phi functions of an `S x S` and a `W x W` matrix only; where
+//! the split does not exist or its iterations converge too slowly (the wheel rates are not
+//! stiff against the body's, as in sustained wheelspin), from the phi functions of the
+//! whole `K x K` block. The block holds the wheel-slip mode together with its coupling into
+//! the body's motion (`dv_x/dt` depends on the wheel speeds through the slip, and the wheel
+//! speeds on `v_x`): on the benchmark's sine steer one 10 ms step per communication step is
+//! off by 1.2e-5 of a signal's range, where the wheel-speed rows alone as `A` (scalar phi
+//! functions, the design before this one) left 8.6e-4, because the slip couples the wheel
+//! speeds into `dv_x/dt` with a large gain that the explicit part then carried (`cargo
+//! bench --bench step_floor`, here and at commit afd536a). The states outside the block
+//! must stay within the reach of an explicit method at the step size ([`EXPLICIT_REACH`],
+//! else [`Failure::ExplicitPartStiff`]), and a caller falls back to an implicit method when
+//! a call takes more than `max_steps`.
 //!
 //! A call divides its interval into equal steps, so that the phi functions are computed
-//! once per call and step size (after a rejection, the rest of the interval is divided
-//! anew).
+//! once per call and step size (after a rejection, or where fewer steps would do, the rest
+//! of the interval is divided anew). A call's last step, cut short by the interval,
+//! proposes no smaller step than the one it was cut from, so that a tiny call does not
+//! shrink the next one's steps.
 //!
 //! Error estimate: `y1 - c`, the difference to the last stage, a second-order approximation
 //! of the same point; the step-size exponent is therefore 1/3. It overstates the error
-//! where the solution is smooth (the benchmark takes 1.4 steps per communication step at
+//! where the solution is smooth (the benchmark takes 1.3 steps per communication step at
 //! 1e-6 where one meets the bound), but it sees the error made inside the transient after
 //! an input's jump. An embedded estimate from the FSAL stage, `h (4 phi3 - phi2)(hA)
 //! (n(t + h, c) - n(t + h, y1))`, compares two points after the transient has decayed
@@ -58,7 +61,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::phi::Split;
+use super::phi::{mul_vec, phis, Mat, Phis, Split};
 use super::rodas4::{error_norm, first_non_finite, non_finite_row, Failure, OdeSystem, Stats};
 
 /// Largest `|J_ii| (t1 - t0)` over the explicitly treated states that a call accepts: well
@@ -67,19 +70,24 @@ pub const EXPLICIT_REACH: f64 = 1.0;
 
 const INV_FACT: [f64; 4] = [1.0, 1.0, 0.5, 1.0 / 6.0];
 
-/// The linear part: the Jacobian's leading block, split, with its phi functions for one
-/// step size.
+/// The linear part: the Jacobian's leading `K x K` block (`K = S + W`) with its phi
+/// functions for one step size, from its split where it has one, else from the whole block.
 #[derive(Clone, Copy)]
-struct Block<const S: usize, const W: usize>(Split<S, W>);
+enum Block<const S: usize, const W: usize, const K: usize> {
+    Split(Split<S, W>),
+    Whole { z: Mat<K>, phis: Option<(f64, Phis<K>)> },
+}
 
-impl<const S: usize, const W: usize> Block<S, W> {
-    /// The block of `j`, or `None` if it has no split.
-    fn new<const N: usize>(j: &SMatrix<f64, N, N>) -> Option<Self> {
+impl<const S: usize, const W: usize, const K: usize> Block<S, W, K> {
+    fn new<const N: usize>(j: &SMatrix<f64, N, N>) -> Self {
         let d = std::array::from_fn(|r| std::array::from_fn(|c| j[(r, c)]));
         let e = std::array::from_fn(|r| std::array::from_fn(|c| j[(r, S + c)]));
         let b = std::array::from_fn(|r| std::array::from_fn(|c| j[(S + r, c)]));
         let c = std::array::from_fn(|r| std::array::from_fn(|c| j[(S + r, S + c)]));
-        Split::new(&d, &e, &b, &c).map(Block)
+        match Split::new(&d, &e, &b, &c) {
+            Some(split) => Block::Split(split),
+            None => Block::Whole { z: std::array::from_fn(|r| std::array::from_fn(|c| j[(r, c)])), phis: None },
+        }
     }
 
     fn parts<const N: usize>(v: &SVector<f64, N>) -> ([f64; S], [f64; W]) {
@@ -87,7 +95,7 @@ impl<const S: usize, const W: usize> Block<S, W> {
     }
 
     /// `r` with the block's rows set to `(u_s, u_w)`.
-    fn with_block<const N: usize>(mut r: SVector<f64, N>, (u_s, u_w): ([f64; S], [f64; W])) -> SVector<f64, N> {
+    fn with_parts<const N: usize>(mut r: SVector<f64, N>, (u_s, u_w): ([f64; S], [f64; W])) -> SVector<f64, N> {
         for i in 0..S {
             r[i] = u_s[i];
         }
@@ -97,27 +105,68 @@ impl<const S: usize, const W: usize> Block<S, W> {
         r
     }
 
+    /// `r` with the block's rows set to `u`.
+    fn with_block<const N: usize>(mut r: SVector<f64, N>, u: [f64; K]) -> SVector<f64, N> {
+        for i in 0..K {
+            r[i] = u[i];
+        }
+        r
+    }
+
+    fn head<const N: usize>(v: &SVector<f64, N>) -> [f64; K] {
+        std::array::from_fn(|i| v[i])
+    }
+
     /// `A v`.
     fn apply<const N: usize>(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
-        let (v_s, v_w) = Self::parts(v);
-        Self::with_block(SVector::zeros(), self.0.apply_z(&v_s, &v_w))
+        match self {
+            Block::Split(split) => {
+                let (v_s, v_w) = Self::parts(v);
+                Self::with_parts(SVector::zeros(), split.apply_z(&v_s, &v_w))
+            }
+            Block::Whole { z, .. } => Self::with_block(SVector::zeros(), mul_vec(z, &Self::head(v))),
+        }
     }
 
     /// Makes the phi functions those of `h`; `false` if they are not finite.
     fn set_step(&mut self, h: f64) -> bool {
-        self.0.set_step(h)
+        match self {
+            Block::Split(split) => split.set_step(h),
+            Block::Whole { z, phis: ph } => {
+                if ph.is_some_and(|(hp, _)| hp == h) {
+                    return true;
+                }
+                *ph = phis(&z.map(|r| r.map(|x| x * h))).map(|p| (h, p));
+                ph.is_some()
+            }
+        }
     }
 
     /// `phi_k(tau A) v`, `tau = h/2` (`half`) or `h`, for the step size of [`Block::set_step`].
     fn phi<const N: usize>(&self, k: usize, half: bool, v: &SVector<f64, N>) -> SVector<f64, N> {
-        let (v_s, v_w) = Self::parts(v);
-        Self::with_block(v * INV_FACT[k], self.0.apply(k, half, &v_s, &v_w))
+        match self {
+            Block::Split(split) => {
+                let (v_s, v_w) = Self::parts(v);
+                Self::with_parts(v * INV_FACT[k], split.apply(k, half, &v_s, &v_w))
+            }
+            Block::Whole { phis: ph, .. } => {
+                let Some((_, p)) = ph else { unreachable!("set_step comes first") };
+                let m = if half { &p.half[k] } else { &p.full[k] };
+                Self::with_block(v * INV_FACT[k], mul_vec(m, &Self::head(v)))
+            }
+        }
+    }
+
+    /// Whether the block has its split (for the tests).
+    #[cfg(test)]
+    fn is_split(&self) -> bool {
+        matches!(self, Block::Split(_))
     }
 }
 
 /// The integrator: tolerances, the step-size proposal carried between calls, counters.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Etdrk4<const N: usize, const S: usize, const W: usize> {
+pub struct Etdrk4<const N: usize, const S: usize, const W: usize, const K: usize> {
     /// Relative tolerance (default: `1e-6`).
     pub rtol: f64,
     /// Absolute tolerance per component (default: `1e-6` each).
@@ -136,13 +185,13 @@ pub struct Etdrk4<const N: usize, const S: usize, const W: usize> {
     pub stats: Stats,
 }
 
-impl<const N: usize, const S: usize, const W: usize> Default for Etdrk4<N, S, W> {
+impl<const N: usize, const S: usize, const W: usize, const K: usize> Default for Etdrk4<N, S, W, K> {
     fn default() -> Self {
         Etdrk4 { rtol: 1e-6, atol: SVector::repeat(1e-6), rtol_weight: SVector::repeat(1.0), max_steps: 24, h: 0.0, h_first: 0.0, stats: Stats::default() }
     }
 }
 
-impl<const N: usize, const S: usize, const W: usize> Etdrk4<N, S, W> {
+impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S, W, K> {
     /// `(f, J)` at `(t, y)`, counted, or the component that is not finite.
     fn checked_jacobian<Sys: OdeSystem<N>>(&mut self, sys: &Sys, t: f64, y: &SVector<f64, N>) -> Result<(SVector<f64, N>, SMatrix<f64, N, N>), Failure> {
         let (f, j) = sys.jacobian(t, y);
@@ -157,7 +206,7 @@ impl<const N: usize, const S: usize, const W: usize> Etdrk4<N, S, W> {
     /// `0..S + W` (`W` stiff ones last) as the linear part. On success `y` holds the state at `t1`; on failure `y`
     /// and the step-size proposals are unchanged, and the counters include the work spent.
     pub fn integrate<Sys: OdeSystem<N>>(&mut self, sys: &Sys, y: &mut SVector<f64, N>, t0: f64, t1: f64) -> Result<(), Failure> {
-        const { assert!(S + W <= N, "the linear block is part of the state") };
+        const { assert!(K == S + W && K <= N, "the linear block is S + W states of the state") };
         if t1 <= t0 {
             return Ok(());
         }
@@ -165,11 +214,11 @@ impl<const N: usize, const S: usize, const W: usize> Etdrk4<N, S, W> {
         // The explicit part must stay within an explicit method's reach over the interval,
         // or the steps shrink to its stability limit: a cheap refusal instead.
         let span = t1 - t0;
-        let rate = (S + W..N).map(|i| j[(i, i)].abs()).fold(0.0, f64::max);
+        let rate = (K..N).map(|i| j[(i, i)].abs()).fold(0.0, f64::max);
         if rate * span > EXPLICIT_REACH {
             return Err(Failure::ExplicitPartStiff { t: t0, rate });
         }
-        let mut a = Block::<S, W>::new(&j).ok_or(Failure::NotSeparated { t: t0 })?;
+        let mut a = Block::<S, W, K>::new(&j);
         let (mut t, mut yn) = (t0, *y);
         let mut h = if self.h > 0.0 { self.h } else { (span * 0.1).min(1e-3) };
         if self.h_first > 0.0 {
@@ -179,20 +228,37 @@ impl<const N: usize, const S: usize, const W: usize> Etdrk4<N, S, W> {
         let mut attempts = 0u64;
         let mut fn0 = f0 - a.apply(&yn); // n(t, yn), valid for the current yn
         let mut a_at = t0; // where A was taken
+        let mut a_h = f64::INFINITY; // the first step tried with it (infinite: none yet)
         let mut hs = 0.0; // the equal steps the rest of the interval is divided into; 0: divide
         loop {
             let remaining = t1 - t;
             if hs == 0.0 {
                 hs = remaining / (remaining / h * (1.0 - 1e-12)).ceil().max(1.0);
             }
-            // The last step ends exactly at t1; its size differs from hs by rounding only,
-            // and hs is what the phi functions were computed for.
-            let last = hs >= remaining * (1.0 - 1e-12) || remaining - hs < 1e-12 * t1.abs().max(1.0);
+            // The last step ends exactly at t1, its size hs (what the phi functions are
+            // for) differing from the rest by rounding only; a rest that differs more but
+            // is below the time's resolution after hs is taken whole instead.
+            let mut last = hs >= remaining * (1.0 - 1e-12);
+            if !last && remaining - hs < 1e-12 * t1.abs().max(1.0) {
+                (hs, last) = (remaining, true);
+            }
             if attempts >= self.max_steps {
                 return Err(Failure::TooManySteps { t, steps: attempts });
             }
             if hs <= 16.0 * f64::EPSILON * t.abs().max(1.0) && !last {
                 return Err(Failure::StepTooSmall { t, h: hs });
+            }
+            // Steps shrunk to a quarter of the first one tried with A, where A was not
+            // taken: the rates have moved away from A (an explicit remainder that grows
+            // stiff keeps the steps at its stability limit without a rejection). A anew.
+            if a_at != t && hs * 4.0 < a_h {
+                let (f, j) = self.checked_jacobian(sys, t, &yn)?;
+                a = Block::new(&j);
+                fn0 = f - a.apply(&yn);
+                (a_at, a_h) = (t, f64::INFINITY);
+            }
+            if a_h == f64::INFINITY {
+                a_h = hs;
             }
             attempts += 1;
             let t_end = if last { t1 } else { t + hs };
@@ -228,7 +294,9 @@ impl<const N: usize, const S: usize, const W: usize> Etdrk4<N, S, W> {
                 self.stats.steps += 1;
                 // Safety 0.9, exponent 1/3 (second-order estimate), factor limits [1/5, 6].
                 let fac = (err.cbrt() / 0.9).clamp(1.0 / 6.0, 5.0);
-                h = hs / fac;
+                // A last step that the interval cut short proposes no smaller step than
+                // the one it was cut from (a tiny call must not shrink the next).
+                h = if last { h.max(hs / fac) } else { hs / fac };
                 h_first.get_or_insert(h);
                 t = t_end;
                 if last {
@@ -251,9 +319,9 @@ impl<const N: usize, const S: usize, const W: usize> Etdrk4<N, S, W> {
                 // rates (a wheel that starts to stick): take it anew here.
                 if a_at != t {
                     let (f, j) = self.checked_jacobian(sys, t, &yn)?;
-                    a = Block::new(&j).ok_or(Failure::NotSeparated { t })?;
+                    a = Block::new(&j);
                     fn0 = f - a.apply(&yn);
-                    a_at = t;
+                    (a_at, a_h) = (t, f64::INFINITY);
                 }
             }
         }
@@ -315,7 +383,7 @@ mod tests {
     /// relative to the solution's size, attempted steps).
     fn linear_run(a: f64, b: f64) -> (f64, u64) {
         let sys = linear(a, b);
-        let mut ig = Etdrk4::<4, 1, 2> { rtol: 1e-8, atol: SVector::repeat(1e-10), ..Default::default() };
+        let mut ig = Etdrk4::<4, 1, 2, 3> { rtol: 1e-8, atol: SVector::repeat(1e-10), ..Default::default() };
         let mut y = SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.0);
         let mut worst: f64 = 0.0;
         for k in 0..50 {
@@ -353,7 +421,7 @@ mod tests {
 
     /// Error at t = 1 of y0 = 1/(1 + t) after `n` fixed steps.
     fn nonlinear_run(n: usize) -> f64 {
-        let mut ig = Etdrk4::<2, 1, 1> { rtol: 1e9, atol: SVector::repeat(1e9), ..Default::default() };
+        let mut ig = Etdrk4::<2, 1, 1, 2> { rtol: 1e9, atol: SVector::repeat(1e9), ..Default::default() };
         let mut y = SVector::<f64, 2>::new(1.0, 0.0);
         let h = 1.0 / n as f64;
         for k in 0..n {
@@ -370,19 +438,112 @@ mod tests {
         assert!((3.6..4.6).contains(&order), "observed order {order} ({e1:e}, {e2:e})");
     }
 
+    /// `e^{tJ} y + int_0^t e^{sJ} ds b` for a constant linear system, from nalgebra's
+    /// exponential of the augmented matrix `[[J, b], [0, 0]]`.
+    fn linear_exact(sys: &Linear<4>, y: &SVector<f64, 4>, t: f64) -> SVector<f64, 4> {
+        let mut m = SMatrix::<f64, 5, 5>::zeros();
+        for r in 0..4 {
+            for c in 0..4 {
+                m[(r, c)] = sys.j[(r, c)] * t;
+            }
+            m[(r, 4)] = sys.b[r] * t;
+        }
+        let e = m.exp();
+        SVector::<f64, 4>::from_fn(|r, _| (0..4).map(|c| e[(r, c)] * y[c]).sum::<f64>() + e[(r, 4)])
+    }
+
     #[test]
-    fn a_block_without_a_split_is_refused_leaving_the_state() {
-        // The "stiff" state of linear() made slower than the slow one and coupled back.
-        let mut sys = linear(0.1, 900.0);
-        sys.j[(0, 1)] = 2.0;
-        let mut ig = Etdrk4::<4, 1, 1>::default();
+    fn a_coupled_block_is_integrated_exactly_split_or_whole() {
+        // The slow state driven by the stiff ones (E != 0, the wheel speeds' pull on v_x):
+        // the split's Sylvester part is then at work. And a block whose "stiff" state is
+        // slower than the slow one: no split, the whole block's phi functions. Both exact
+        // (one 10 ms call, one step) against the exponential of the augmented matrix.
+        let mut coupled = linear(2000.0, 900.0);
+        coupled.j[(0, 1)] = 30.0;
+        coupled.j[(0, 2)] = -20.0;
+        let mut unseparated = linear(0.1, 900.0);
+        unseparated.j[(0, 1)] = 2.0;
+        unseparated.j[(2, 2)] = 0.0; // outside the block 0..2 here: no rate of its own
+        assert!(Block::<1, 2, 3>::new(&coupled.j).is_split());
+        assert!(!Block::<1, 1, 2>::new(&unseparated.j).is_split());
+        one_call_is_exact::<1, 2, 3>(&coupled, "split");
+        one_call_is_exact::<1, 1, 2>(&unseparated, "whole");
+    }
+
+    /// One 10 ms call, one step, from (1, 0.3, -0.2, 0) with the block 0..K: the block's
+    /// states against the exponential of the augmented matrix.
+    fn one_call_is_exact<const S: usize, const W: usize, const K: usize>(sys: &Linear<4>, what: &str) {
+        let y = SVector::<f64, 4>::new(1.0, 0.3, -0.2, 0.0);
+        let mut ig = Etdrk4::<4, S, W, K> { rtol: 1e9, atol: SVector::repeat(1e9), h: 0.01, ..Default::default() };
+        let mut y1 = y;
+        ig.integrate(sys, &mut y1, 0.0, 0.01).unwrap();
+        assert_eq!(ig.stats.steps, 1);
+        let x = linear_exact(sys, &y, 0.01);
+        for r in 0..K {
+            assert!((y1[r] - x[r]).abs() <= 1e-13 * x[r].abs().max(1.0), "{what}, state {r}: {} vs {}", y1[r], x[r]);
+        }
+    }
+
+    /// y0' = -0.5 y0 + 1 (slow), y1' = -5e4 y1 + y0 (stiff), whose first Jacobian comes
+    /// without the stiff rate: a linear part that is wrong where it was taken.
+    struct WrongFirst(std::cell::Cell<u32>);
+    impl OdeSystem<2> for WrongFirst {
+        fn rhs(&self, _t: f64, y: &SVector<f64, 2>) -> SVector<f64, 2> {
+            SVector::<f64, 2>::new(-0.5 * y[0] + 1.0, -5e4 * y[1] + y[0])
+        }
+        fn jacobian(&self, t: f64, y: &SVector<f64, 2>) -> (SVector<f64, 2>, SMatrix<f64, 2, 2>) {
+            self.0.set(self.0.get() + 1);
+            let rate = if self.0.get() == 1 { 0.0 } else { -5e4 };
+            (self.rhs(t, y), SMatrix::<f64, 2, 2>::new(-0.5, 0.0, 1.0, rate))
+        }
+    }
+
+    #[test]
+    fn a_rejected_or_shrunk_step_takes_a_new_linear_part_and_is_not_kept() {
+        // With the wrong A the 5e4 1/s rate is explicit: steps are rejected down to its
+        // stability limit (about 6e-5 s), so the one 10 ms call would need more than
+        // max_steps. A is taken anew at the first point past t0 where a step is rejected or
+        // has shrunk to a quarter of the first tried; with the right A the rest of the call
+        // is a few steps, and the result is exact up to the steps' local errors.
+        let sys = WrongFirst(std::cell::Cell::new(0));
+        let mut ig = Etdrk4::<2, 1, 1, 2> { rtol: 1e-8, atol: SVector::repeat(1e-12), h: 0.01, ..Default::default() };
+        let mut y = SVector::<f64, 2>::new(1.0, 0.0);
+        if let Err(e) = ig.integrate(&sys, &mut y, 0.0, 0.01) {
+            panic!("{e:?} {:?}", ig.stats);
+        }
+        assert_eq!(ig.stats.jac_evals, 2, "{:?}", ig.stats);
+        assert!(ig.stats.rejected >= 1 && ig.stats.steps + ig.stats.rejected <= 24, "{:?}", ig.stats);
+        // Exact, from the exponential of the augmented matrix [[J, b], [0, 0]] t.
+        let m = SMatrix::<f64, 3, 3>::new(-0.5, 0.0, 1.0, 1.0, -5e4, 0.0, 0.0, 0.0, 0.0) * 0.01;
+        let e = m.exp();
+        let x = SVector::<f64, 2>::new(e[(0, 0)] + e[(0, 2)], e[(1, 0)] + e[(1, 2)]);
+        let bound = (ig.stats.steps as f64) * (1e-8 * x.amax() + 1e-12);
+        assert!((y - x).amax() <= bound, "{y:?} vs {x:?}: {:?}", ig.stats);
+    }
+
+    #[test]
+    fn a_tiny_call_does_not_shrink_the_proposal_and_lands_on_its_end() {
+        // Between two 10 ms calls, one of 1e-9 s at t = 1e4: it proposes no smaller step
+        // than before, so the next 10 ms call is one step again; and a call of 5e-9 s there
+        // (below 1e-12 t1 after a step of its proposal) is one step of its whole length.
+        let sys = linear(2000.0, 900.0);
+        let mut ig = Etdrk4::<4, 1, 2, 3> { rtol: 1e-6, atol: SVector::repeat(1e-8), ..Default::default() };
         let mut y = SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.0);
-        // State 2 stiff outside the block would be refused first: take it into the rows of
-        // the explicit part with a zero rate.
-        sys.j[(2, 2)] = 0.0;
-        assert_eq!(ig.integrate(&sys, &mut y, 0.0, 0.01), Err(Failure::NotSeparated { t: 0.0 }));
-        assert_eq!(y, SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.0));
-        assert_eq!((ig.h, ig.h_first, ig.stats.steps), (0.0, 0.0, 0));
+        let t0 = 1e4;
+        for k in 0..5 {
+            ig.integrate(&sys, &mut y, t0 + k as f64 * 0.01, t0 + (k + 1) as f64 * 0.01).unwrap();
+        }
+        let before = ig.stats.steps;
+        let t = t0 + 0.05;
+        ig.integrate(&sys, &mut y, t, t + 1e-9).unwrap();
+        ig.integrate(&sys, &mut y, t + 1e-9, t + 1e-9 + 0.01).unwrap();
+        assert_eq!(ig.stats.steps - before, 2, "{:?}", ig.stats);
+        // The clock y3 (y3' = y0, y0 ~ 1.9 here) advances by 5e-9 y0, not by one small step.
+        ig.h = 6e-10;
+        let (t, y3, y0) = (t + 1e-9 + 0.01, y[3], y[0]);
+        let dt = (t + 5e-9) - t; // 5e-9 to the resolution of t ~ 1e4 (2e-12)
+        ig.integrate(&sys, &mut y, t, t + 5e-9).unwrap();
+        assert!(((y[3] - y3) / (dt * y0) - 1.0).abs() < 1e-6, "advanced {:e} for {dt:e} s", y[3] - y3);
     }
 
     #[test]
@@ -390,7 +551,7 @@ mod tests {
         // Block 0..2 of linear() (state 0 slow, 1 stiff); state 2 (-900 1/s over 10 ms) is
         // then explicit: 9 times the explicit reach.
         let sys = linear(2000.0, 900.0);
-        let mut ig = Etdrk4::<4, 1, 1>::default();
+        let mut ig = Etdrk4::<4, 1, 1, 2>::default();
         let mut y = SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.0);
         let r = ig.integrate(&sys, &mut y, 0.0, 0.01);
         assert_eq!(r, Err(Failure::ExplicitPartStiff { t: 0.0, rate: 900.0 }));
@@ -406,7 +567,7 @@ mod tests {
         // 20/3 ms are one step. The proposals tell the step sizes: 6 * 10/3 ms for the
         // first step of the next call, 6 * 20/3 ms for the next.
         let sys = linear(2000.0, 900.0);
-        let mut ig = Etdrk4::<4, 1, 2> { rtol: 1e9, atol: SVector::repeat(1e9), h: 0.004, ..Default::default() };
+        let mut ig = Etdrk4::<4, 1, 2, 3> { rtol: 1e9, atol: SVector::repeat(1e9), h: 0.004, ..Default::default() };
         let mut y = SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.0);
         ig.integrate(&sys, &mut y, 0.0, 0.01).unwrap();
         assert_eq!((ig.stats.steps, ig.stats.rejected), (2, 0));

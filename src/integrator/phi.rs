@@ -5,8 +5,9 @@
 //! ```
 //!
 //! Scaling and doubling (Skaflestad & Wright, Appl. Numer. Math. 59, 2009): `X = Z / 2^s`
-//! with `||X||_inf <= 1/2`, `phi_3(X)` by its Taylor series (Horner, 10 terms: the first
-//! omitted one is below `(1/2)^11 / 14! < 6e-15` of `phi_3(0) = 1/6`), `phi_2..0(X)` by the
+//! with `||X||_inf <= 1/2`, `phi_3(X)` by its Taylor series (Horner, up to degree 10: the
+//! first omitted term is below `(1/2)^11 / 14! < 6e-15` of `phi_3(0) = 1/6`; fewer terms
+//! where `||X||` is smaller), `phi_2..0(X)` by the
 //! recurrence above, then `s` times
 //!
 //! ```text
@@ -138,7 +139,7 @@ pub fn phis<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
         let q3 = combine(1.0, &q3, 0.125, &p3, 0.0);
         p = [q0, q1, q2, q3];
     }
-    Some(Phis { full: p, half })
+    p.iter().chain(half.iter()).flatten().flatten().all(|x| x.is_finite()).then_some(Phis { full: p, half })
 }
 
 /// A matrix `Z = [[D, E], [B, C]]` whose last `W` states are stiff (`C`) and whose first
@@ -153,12 +154,14 @@ pub fn phis<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
 ///
 /// (multiply out `T U diag(P, Q) U^-1 T^-1` to check.) Both equations are solved by the
 /// fixed-point iterations `L <- C^-1 (L D + L E L - B)` from `L = -C^-1 B` and
-/// `M <- (P M + E) Q^-1` from `M = E Q^-1`, which contract by about `||D|| / ||C||`: the
-/// ratio of the slow rates to the stiff ones, 0.03 for the vehicle at 20 m/s. Then
-/// `phi_k(Z) = T U diag(phi_k(P), phi_k(Q)) U^-1 T^-1`, with the phi functions of two
-/// small blocks: `P` of small norm (no doubling beyond the one to `Z/2`) and the stiff
-/// `W x W` block `Q`. For the vehicle (S = 3, W = 2) this costs about a sixth of the phi
-/// functions of the whole 5 x 5 block.
+/// `M <- (P M + E) Q^-1` from `M = E Q^-1`, which contract when the slow rates are small
+/// against the stiff ones (`||D|| / ||C||` is 0.03 for the vehicle at 20 m/s; the
+/// contraction itself can be slower where the couplings are strong). Then `phi_k(Z) = T U
+/// diag(phi_k(P), phi_k(Q)) U^-1 T^-1`, with the phi functions of two small blocks: `P` of
+/// small norm (no doubling beyond the one to `Z/2`) and the stiff `W x W` block `Q`, whose
+/// doublings are then products of `W x W` matrices only. Where the iterations do not
+/// converge within [`SPLIT_ITERATIONS`], [`Split::new`] gives `None` and the caller takes
+/// the phi functions of the whole block.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Split<const S: usize, const W: usize> {
     d: Mat<S>,
@@ -246,7 +249,7 @@ mod tests {
     use nalgebra::SMatrix;
 
     fn scalar_phis(z: f64) -> [f64; 4] {
-        // Closed forms where they do not cancel (|z| >= 0.5 here).
+        // Closed forms; they cancel little for these arguments (|z| >= 0.35).
         let e = z.exp();
         [e, (e - 1.0) / z, (e - 1.0 - z) / (z * z), (e - 1.0 - z - z * z / 2.0) / (z * z * z)]
     }
@@ -329,7 +332,7 @@ mod tests {
 
     #[test]
     fn the_split_gives_the_phi_functions_of_the_whole_block() {
-        // Two routes to phi_k(Z) v: the 5 x 5 Taylor series with seven doublings, and the
+        // Two routes to phi_k(Z) v: the 5 x 5 Taylor series with six doublings, and the
         // invariant-subspace split with two small blocks.
         let z = vehicle_like();
         let (d, e, b, c) = blocks(&z);

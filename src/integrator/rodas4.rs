@@ -90,9 +90,6 @@ pub enum Failure {
     Singular { t: f64, h: f64 },
     /// More steps than `max_steps` in one call.
     TooManySteps { t: f64, steps: u64 },
-    /// The exponential integrator's linear block has no split into slow and stiff
-    /// invariant subspaces: its stiff states' rates are not stiff against the others'.
-    NotSeparated { t: f64 },
     /// The part an exponential integrator treats explicitly is too stiff for the interval:
     /// its largest diagonal rate `rate` (1/s) times the interval exceeds the method's reach.
     ExplicitPartStiff { t: f64, rate: f64 },
@@ -107,7 +104,6 @@ impl std::fmt::Display for Failure {
             }
             Failure::Singular { t, h } => write!(f, "singular iteration matrix at t = {t} s, h = {h:e} s"),
             Failure::TooManySteps { t, steps } => write!(f, "more than {steps} steps in one call, stopped at t = {t} s"),
-            Failure::NotSeparated { t } => write!(f, "the stiff states' rates are not separated from the others' at t = {t} s"),
             Failure::ExplicitPartStiff { t, rate } => write!(f, "the explicit part is stiff ({rate:e} 1/s) at t = {t} s"),
         }
     }

@@ -17,7 +17,7 @@ macro_rules! model_info {
             log_categories: $md::LOG_CATEGORIES,
             variables: &$md::VARIABLES,
             index_of: $md::index_of,
-            new: || Box::new(OdeFmu::<$model, N, NU, { <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_SLOW }, { <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_STIFF }>::new($md::DEFAULT_TOLERANCE.unwrap_or($crate::models::FALLBACK_TOLERANCE))),
+            new: || Box::new(OdeFmu::<$model, N, NU, { <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_SLOW }, { <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_STIFF }, { <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_SLOW + <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_STIFF }>::new($md::DEFAULT_TOLERANCE.unwrap_or($crate::models::FALLBACK_TOLERANCE))),
         }
     };
 }

@@ -158,12 +158,13 @@ fn read_stats(r: &mut Reader, whose: &str) -> Result<Stats, String> {
 }
 
 /// Any [`OdeModel`] behind the FMI layer.
-pub struct OdeFmu<M, const N: usize, const NU: usize, const S: usize, const W: usize> {
+pub struct OdeFmu<M, const N: usize, const NU: usize, const S: usize, const W: usize, const K: usize> {
     x: [f64; N],
     integrator: Rodas4<N>,
     /// The exponential integrator of co-simulation, for models with a linear block
-    /// (`S`, `W` = [`OdeModel::LINEAR_SLOW`], [`OdeModel::LINEAR_STIFF`], `W > 0`).
-    exponential: Etdrk4<N, S, W>,
+    /// (`S`, `W` = [`OdeModel::LINEAR_SLOW`], [`OdeModel::LINEAR_STIFF`], `W > 0`, `K = S +
+    /// W`).
+    exponential: Etdrk4<N, S, W, K>,
     /// Calls given back to RODAS4, communication steps left to rest, the current rest.
     fallbacks: u64,
     rest_left: u64,
@@ -173,7 +174,7 @@ pub struct OdeFmu<M, const N: usize, const NU: usize, const S: usize, const W: u
     _model: PhantomData<fn() -> M>,
 }
 
-impl<M, const N: usize, const NU: usize, const S: usize, const W: usize> Clone for OdeFmu<M, N, NU, S, W> {
+impl<M, const N: usize, const NU: usize, const S: usize, const W: usize, const K: usize> Clone for OdeFmu<M, N, NU, S, W, K> {
     fn clone(&self) -> Self {
         OdeFmu {
             x: self.x,
@@ -188,10 +189,10 @@ impl<M, const N: usize, const NU: usize, const S: usize, const W: usize> Clone f
     }
 }
 
-impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const W: usize> OdeFmu<M, N, NU, S, W> {
+impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const W: usize, const K: usize> OdeFmu<M, N, NU, S, W, K> {
     /// A model at rest with the given relative tolerance.
     pub fn new(rtol: f64) -> Self {
-        const { assert!(S == M::LINEAR_SLOW && W == M::LINEAR_STIFF, "S and W are the model's linear block") };
+        const { assert!(S == M::LINEAR_SLOW && W == M::LINEAR_STIFF && K == S + W, "S, W and K are the model's linear block") };
         let mut integrator = Rodas4::default();
         integrator.rtol = rtol;
         integrator.atol = SVector::from(M::NOMINALS) * rtol;
@@ -239,7 +240,7 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
     }
 }
 
-impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const W: usize> Model for OdeFmu<M, N, NU, S, W> {
+impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const W: usize, const K: usize> Model for OdeFmu<M, N, NU, S, W, K> {
     fn set_tolerance(&mut self, rtol: f64) {
         self.integrator.rtol = rtol;
         self.integrator.atol = SVector::from(M::NOMINALS) * rtol;
@@ -292,7 +293,7 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
                 match exponential.integrate(&sys, &mut ye, t, t + h) {
                     Ok(()) => (y, done, backoff) = (ye, true, 0),
                     // Refused before any step (one Jacobian spent): RODAS4 for this call.
-                    Err(Failure::ExplicitPartStiff { .. } | Failure::NotSeparated { .. }) => fallbacks += 1,
+                    Err(Failure::ExplicitPartStiff { .. }) => fallbacks += 1,
                     // Gave up: RODAS4 for this call, and a rest for the next ones.
                     Err(_) => {
                         fallbacks += 1;
