@@ -220,8 +220,11 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         }
         let mut a = Block::<S, W, K>::new(&j);
         let (mut t, mut yn) = (t0, *y);
-        let mut h = if self.h > 0.0 { self.h } else { (span * 0.1).min(1e-3) };
-        if self.h_first > 0.0 {
+        // A proposal below the time's resolution here (left by a tiny first call) is
+        // no proposal: it could only fail as too small a step.
+        let usable = |p: f64| p > 64.0 * f64::EPSILON * t0.abs().max(1.0);
+        let mut h = if usable(self.h) { self.h } else { (span * 0.1).min(1e-3) };
+        if usable(self.h_first) {
             h = h.min(self.h_first);
         }
         let mut h_first = None;
@@ -538,7 +541,21 @@ mod tests {
         ig.integrate(&sys, &mut y, t, t + 1e-9).unwrap();
         ig.integrate(&sys, &mut y, t + 1e-9, t + 1e-9 + 0.01).unwrap();
         assert_eq!(ig.stats.steps - before, 2, "{:?}", ig.stats);
-        // The clock y3 (y3' = y0, y0 ~ 1.9 here) advances by 5e-9 y0, not by one small step.
+        // A first call of 1e-16 s leaves proposals no step could use; the next call does
+        // not take them.
+        let first = |tiny: bool| {
+            let mut ig = Etdrk4::<4, 1, 2, 3> { rtol: 1e-6, atol: SVector::repeat(1e-8), ..Default::default() };
+            let mut z = SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.0);
+            let t = if tiny { 1e-16 } else { 0.0 };
+            if tiny {
+                ig.integrate(&sys, &mut z, 0.0, t).unwrap();
+            }
+            ig.integrate(&sys, &mut z, t, 0.01).unwrap();
+            ig.stats
+        };
+        let (fresh, after_tiny) = (first(false), first(true));
+        assert_eq!(after_tiny.steps, fresh.steps + 1, "{after_tiny:?} vs {fresh:?}");
+        // The clock y3 (y3' = y0, y0 ~ 1.03 here) advances by 5e-9 y0, not by one small step.
         ig.h = 6e-10;
         let (t, y3, y0) = (t + 1e-9 + 0.01, y[3], y[0]);
         let dt = (t + 5e-9) - t; // 5e-9 to the resolution of t ~ 1e4 (2e-12)

@@ -234,8 +234,11 @@ impl<const N: usize> Rodas4<N> {
         let span = t1 - t0;
         let mut t = t0;
         let mut yn = *y;
-        let mut h = if self.h > 0.0 { self.h } else { (span * 0.1).min(1e-3) };
-        if self.h_first > 0.0 {
+        // A proposal below the time's resolution here (left by a tiny first call) is
+        // no proposal: it could only fail as too small a step.
+        let usable = |p: f64| p > 64.0 * f64::EPSILON * t0.abs().max(1.0);
+        let mut h = if usable(self.h) { self.h } else { (span * 0.1).min(1e-3) };
+        if usable(self.h_first) {
             h = h.min(self.h_first);
         }
         h = h.min(self.h_max);
@@ -528,6 +531,20 @@ mod tests {
         // The tiny calls themselves take one step each.
         assert_eq!(with_tiny.steps, plain.steps + 2, "{with_tiny:?} vs {plain:?}");
         assert_eq!(with_tiny.rejected, plain.rejected, "{with_tiny:?} vs {plain:?}");
+        // A first call of 1e-16 s leaves proposals no step could use (below the time's
+        // resolution at the next call): the next call starts afresh instead of failing.
+        let first = |tiny: bool| {
+            let mut ig = Rodas4::<1> { rtol: 1e-6, atol: SVector::repeat(1e-6), ..Default::default() };
+            let mut y = SVector::<f64, 1>::new(0.0);
+            let t = if tiny { 1e-16 } else { 0.0 };
+            if tiny {
+                ig.integrate(&Held(1.0), &mut y, 0.0, t).unwrap();
+            }
+            ig.integrate(&Held(1.0), &mut y, t, 0.01).unwrap();
+            ig.stats
+        };
+        let (fresh, after_tiny) = (first(false), first(true));
+        assert_eq!(after_tiny.steps, fresh.steps + 1, "{after_tiny:?} vs {fresh:?}");
     }
 
     /// y' = A y + b(t) with b polynomial in t: exercises the time nodes and f_t terms.
