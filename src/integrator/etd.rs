@@ -46,9 +46,9 @@
 //!
 //! A call divides its interval into equal steps, so that the phi functions are computed
 //! once per call and step size (after a rejection, or where fewer steps would do, the rest
-//! of the interval is divided anew). A call's last step, cut short by the interval,
-//! proposes no smaller step than the one it was cut from, so that a tiny call does not
-//! shrink the next one's steps.
+//! of the interval is divided anew). A call's last step proposes no smaller step than the
+//! proposal the call was divided from, so that a tiny call does not shrink the next one's
+//! steps; in one-step calls only a rejection lowers the proposal then.
 //!
 //! Error estimate: `y1 - c`, the difference to the last stage, a second-order approximation
 //! of the same point; the step-size exponent is therefore 1/3. It overstates the error
@@ -239,11 +239,16 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
                 hs = remaining / (remaining / h * (1.0 - 1e-12)).ceil().max(1.0);
             }
             // The last step ends exactly at t1, its size hs (what the phi functions are
-            // for) differing from the rest by rounding only; a rest that differs more but
-            // is below the time's resolution after hs is taken whole instead.
+            // for) differing from the rest by rounding only. A rest that would leave a
+            // sliver below 1e-12 t1 after hs is the last step too: of size hs where it
+            // differs from it by a few ulps of t1 only, else taken whole (new phi
+            // functions).
             let mut last = hs >= remaining * (1.0 - 1e-12);
             if !last && remaining - hs < 1e-12 * t1.abs().max(1.0) {
-                (hs, last) = (remaining, true);
+                last = true;
+                if remaining - hs > 4.0 * f64::EPSILON * t1.abs().max(1.0) {
+                    hs = remaining;
+                }
             }
             if attempts >= self.max_steps {
                 return Err(Failure::TooManySteps { t, steps: attempts });
@@ -297,8 +302,10 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
                 self.stats.steps += 1;
                 // Safety 0.9, exponent 1/3 (second-order estimate), factor limits [1/5, 6].
                 let fac = (err.cbrt() / 0.9).clamp(1.0 / 6.0, 5.0);
-                // A last step that the interval cut short proposes no smaller step than
-                // the one it was cut from (a tiny call must not shrink the next).
+                // A call's last step proposes no smaller step than the proposal it was
+                // divided from: its size may be the interval's, not the estimate's (a tiny
+                // call must not shrink the next), and in one-step calls only a rejection
+                // lowers the proposal, the last-stage estimate overstating the error.
                 h = if last { h.max(hs / fac) } else { hs / fac };
                 h_first.get_or_insert(h);
                 t = t_end;
@@ -460,7 +467,8 @@ mod tests {
         // The slow state driven by the stiff ones (E != 0, the wheel speeds' pull on v_x):
         // the split's Sylvester part is then at work. And a block whose "stiff" state is
         // slower than the slow one: no split, the whole block's phi functions. Both exact
-        // (one 10 ms call, one step) against the exponential of the augmented matrix.
+        // (one 10 ms call, one step) against the exponential of the augmented matrix, and
+        // the explicit state with them.
         let mut coupled = linear(2000.0, 900.0);
         coupled.j[(0, 1)] = 30.0;
         coupled.j[(0, 2)] = -20.0;
@@ -473,10 +481,11 @@ mod tests {
         one_call_is_exact::<1, 1, 2>(&unseparated, "whole");
     }
 
-    /// One 10 ms call, one step, from (1, 0.3, -0.2, 0) with the block 0..K: the block's
-    /// states against the exponential of the augmented matrix.
+    /// One 10 ms call, one step, from y0 = 1 with the stiff states on their quasi-steady
+    /// values (so that y0 is smooth), with the block 0..K: against the exponential of the
+    /// augmented matrix.
     fn one_call_is_exact<const S: usize, const W: usize, const K: usize>(sys: &Linear<4>, what: &str) {
-        let y = SVector::<f64, 4>::new(1.0, 0.3, -0.2, 0.0);
+        let y = SVector::<f64, 4>::new(1.0, 4.0 / 2000.0, -1.0 / 900.0, 0.0);
         let mut ig = Etdrk4::<4, S, W, K> { rtol: 1e9, atol: SVector::repeat(1e9), h: 0.01, ..Default::default() };
         let mut y1 = y;
         ig.integrate(sys, &mut y1, 0.0, 0.01).unwrap();
@@ -485,6 +494,12 @@ mod tests {
         for r in 0..K {
             assert!((y1[r] - x[r]).abs() <= 1e-13 * x[r].abs().max(1.0), "{what}, state {r}: {} vs {}", y1[r], x[r]);
         }
+        // State 3 (y3' = y0) from the stages' quadrature, fourth order in the smooth part
+        // of y0 (about h^5/2880 |y0''''| = 3.5e-14 |y0''''|); the start on the first-order
+        // quasi-steady values leaves a transient of about 1e-6 in the stiff states, which
+        // reaches y0 through E (30 of it) and costs ~1e-11 more. The stages' half-step phi
+        // functions decide it (the full-step ones in their place: 1e-6 off).
+        assert!((y1[3] - x[3]).abs() <= 1e-10, "{what}, state 3: {} vs {}", y1[3], x[3]);
     }
 
     /// y0' = -0.5 y0 + 1 (slow), y1' = -5e4 y1 + y0 (stiff), whose first Jacobian comes

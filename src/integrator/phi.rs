@@ -196,8 +196,8 @@ fn fixed_point<const R: usize, const C: usize>(mut x: [[f64; C]; R], next: impl 
 }
 
 impl<const S: usize, const W: usize> Split<S, W> {
-    /// The split of `Z = [[d, e], [b, c]]`, or `None` where the iterations do not converge
-    /// (the stiff and slow rates are not separated). Scaling `Z` by `h` leaves `L` and `M`
+    /// The split of `Z = [[d, e], [b, c]]`, or `None` where `C` or `Q` is singular or the
+    /// iterations do not converge (the stiff and slow rates are not separated). Scaling `Z` by `h` leaves `L` and `M`
     /// as they are, so one split serves every step size ([`Split::set_step`]).
     pub fn new(d: &Mat<S>, e: &[[f64; W]; S], b: &[[f64; S]; W], c: &Mat<W>) -> Option<Self> {
         let ci = inverse(c)?;
@@ -367,9 +367,13 @@ mod tests {
     }
 
     #[test]
-    fn a_non_finite_matrix_gives_none() {
+    fn a_non_finite_matrix_or_result_gives_none() {
         let mut z = vehicle_like();
         z[3][3] = f64::NAN;
+        assert!(phis(&z).is_none());
+        // e^800 overflows.
+        let mut z = [[0.0; 2]; 2];
+        z[0][0] = 800.0;
         assert!(phis(&z).is_none());
     }
 }
