@@ -202,6 +202,14 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         }
     }
 
+    /// The linear part `A` taken at `(t, y)`, and `n(t, y) = f - A y` there.
+    fn linear_part<Sys: OdeSystem<N>>(&mut self, sys: &Sys, t: f64, y: &SVector<f64, N>) -> Result<(Block<S, W, K>, SVector<f64, N>), Failure> {
+        let (f, j) = self.checked_jacobian(sys, t, y)?;
+        let a = Block::new(&j);
+        let n = f - a.apply(y);
+        Ok((a, n))
+    }
+
     /// Integrates `y` from `t0` to exactly `t1` with the Jacobian's block over the states
     /// `0..S + W` (`W` stiff ones last) as the linear part. On success `y` holds the state at `t1`; on failure `y`
     /// and the step-size proposals are unchanged, and the counters include the work spent.
@@ -260,9 +268,7 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
             // taken: the rates have moved away from A (an explicit remainder that grows
             // stiff keeps the steps at its stability limit without a rejection). A anew.
             if a_at != t && hs * 4.0 < a_h {
-                let (f, j) = self.checked_jacobian(sys, t, &yn)?;
-                a = Block::new(&j);
-                fn0 = f - a.apply(&yn);
+                (a, fn0) = self.linear_part(sys, t, &yn)?;
                 (a_at, a_h) = (t, f64::INFINITY);
             }
             if a_h == f64::INFINITY {
@@ -328,9 +334,7 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
                 // A taken at an earlier point may have missed a change of the stiff
                 // rates (a wheel that starts to stick): take it anew here.
                 if a_at != t {
-                    let (f, j) = self.checked_jacobian(sys, t, &yn)?;
-                    a = Block::new(&j);
-                    fn0 = f - a.apply(&yn);
+                    (a, fn0) = self.linear_part(sys, t, &yn)?;
                     (a_at, a_h) = (t, f64::INFINITY);
                 }
             }

@@ -193,12 +193,18 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
     /// A model at rest with the given relative tolerance.
     pub fn new(rtol: f64) -> Self {
         const { assert!(S == M::LINEAR_SLOW && W == M::LINEAR_STIFF && K == S + W, "S, W and K are the model's linear block") };
-        let mut integrator = Rodas4::default();
-        integrator.rtol = rtol;
-        integrator.atol = SVector::from(M::NOMINALS) * rtol;
-        integrator.rtol_weight = SVector::from(M::RTOL_WEIGHTS);
-        let exponential = Etdrk4 { rtol, atol: integrator.atol, rtol_weight: integrator.rtol_weight, ..Default::default() };
-        OdeFmu { x: [0.0; N], integrator, exponential, fallbacks: 0, rest_left: 0, backoff: 0, du: [0.0; NU], _model: PhantomData }
+        let rtol_weight = SVector::from(M::RTOL_WEIGHTS);
+        let integrator = Rodas4 { rtol_weight, ..Default::default() };
+        let exponential = Etdrk4 { rtol_weight, ..Default::default() };
+        let mut fmu = OdeFmu { x: [0.0; N], integrator, exponential, fallbacks: 0, rest_left: 0, backoff: 0, du: [0.0; NU], _model: PhantomData };
+        fmu.set_tolerances(rtol, SVector::from(M::NOMINALS) * rtol);
+        fmu
+    }
+
+    /// Both integrators' relative and absolute tolerances.
+    fn set_tolerances(&mut self, rtol: f64, atol: SVector<f64, N>) {
+        (self.integrator.rtol, self.integrator.atol) = (rtol, atol);
+        (self.exponential.rtol, self.exponential.atol) = (rtol, atol);
     }
 
     /// The continuous state.
@@ -242,10 +248,7 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
 
 impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const W: usize, const K: usize> Model for OdeFmu<M, N, NU, S, W, K> {
     fn set_tolerance(&mut self, rtol: f64) {
-        self.integrator.rtol = rtol;
-        self.integrator.atol = SVector::from(M::NOMINALS) * rtol;
-        self.exponential.rtol = rtol;
-        self.exponential.atol = self.integrator.atol;
+        self.set_tolerances(rtol, SVector::from(M::NOMINALS) * rtol);
     }
 
     fn initialize(&mut self, values: &mut [f64]) -> Result<(), String> {
@@ -450,17 +453,14 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
         r.f64s_into(&mut du, "input derivatives")?;
         self.x = x;
         // Settings not listed here are the model's constant configuration, as constructed.
+        self.set_tolerances(rtol, SVector::from(atol));
         let ig = &mut self.integrator;
-        ig.rtol = rtol;
-        ig.atol = SVector::from(atol);
         ig.h_max = h_max;
         ig.max_steps = max_steps;
         ig.h = h;
         ig.h_first = h_first;
         ig.stats = stats;
         let e = &mut self.exponential;
-        e.rtol = rtol;
-        e.atol = SVector::from(atol);
         e.h = eh;
         e.h_first = eh_first;
         e.stats = estats;
