@@ -309,3 +309,51 @@ fn version_and_platform() {
     assert_eq!(unsafe { CStr::from_ptr(fmi2GetTypesPlatform()) }.to_str().unwrap(), "default");
     let _: *const c_char = fmi2GetVersion();
 }
+
+#[test]
+fn outputs_read_after_a_step_are_those_of_the_new_state() {
+    // The outputs other than the states are computed when read (lazily): each read after
+    // a step must see the state the step left. The kinematic identities a_y = dv_y/dt +
+    // r v_x and a_x = dv_x/dt - r v_y hold exactly within one evaluation, and fail by the
+    // change of r v_x over a step (about 1e-2 m/s^2 here) if the derived values were those
+    // of an earlier state. States are read first, in a call of their own, as a master
+    // that reads states only would.
+    let host = Host::new();
+    let c = ready(&host);
+    let d = 0.05;
+    assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &d) }, 0);
+    for k in 0..20 {
+        if k == 10 {
+            let d = -0.05;
+            assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &d) }, 0);
+        }
+        assert_eq!(unsafe { fmi2DoStep(c, k as f64 * 0.01, 0.01, 1) }, 0);
+        let (v_x, v_y, r) = (get(c, vr::V_X), get(c, vr::V_Y), get(c, vr::R));
+        let (a_x, a_y) = (get(c, vr::A_X), get(c, vr::A_Y));
+        let (dv_x, dv_y) = (get(c, vr::DER_V_X), get(c, vr::DER_V_Y));
+        assert!((a_y - (dv_y + r * v_x)).abs() <= 1e-12 * a_y.abs().max(1.0), "step {k}: a_y {a_y} vs {}", dv_y + r * v_x);
+        assert!((a_x - (dv_x - r * v_y)).abs() <= 1e-12 * a_x.abs().max(1.0), "step {k}: a_x {a_x} vs {}", dv_x - r * v_y);
+        assert!(r.abs() > 1e-3, "step {k}: the car turns (r = {r})");
+    }
+    unsafe { fmi2FreeInstance(c) };
+}
+
+#[test]
+fn a_state_set_in_model_exchange_is_read_back() {
+    // States are read from the value array without an evaluation of the model, so
+    // fmi2SetContinuousStates must write them there.
+    let host = Host::new();
+    let c = unsafe { fmi2Instantiate(c"car".as_ptr(), 0, guid().as_ptr(), c"file:///tmp".as_ptr(), &*host.callbacks, 0, 0) };
+    assert!(!c.is_null());
+    assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, 0);
+    assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0);
+    assert_eq!(unsafe { fmi2EnterContinuousTimeMode(c) }, 0);
+    let mut x = [0.0; 8];
+    assert_eq!(unsafe { fmi2GetContinuousStates(c, x.as_mut_ptr(), 8) }, 0);
+    x[0] = 15.0;
+    x[2] = 0.1;
+    assert_eq!(unsafe { fmi2SetContinuousStates(c, x.as_ptr(), 8) }, 0);
+    assert_eq!((get(c, vr::V_X), get(c, vr::R)), (15.0, 0.1));
+    unsafe { fmi2FreeInstance(c) };
+}

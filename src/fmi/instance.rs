@@ -53,8 +53,14 @@ pub struct Instance {
     stop_time: Option<f64>,
     tolerance: Option<f64>,
     model: Box<dyn Model>,
-    /// Outputs must be recomputed before the next get (inputs changed since).
+    /// Outputs must be recomputed before the next get of one of them (inputs, states or
+    /// time changed since).
     outputs_stale: bool,
+    /// Per variable, in XML order: whether its value comes from an evaluation of the
+    /// model (outputs and locals other than the continuous states, calculated
+    /// parameters), so that a get of it needs fresh outputs; states, inputs and
+    /// parameters are always current in `values`.
+    derived: Vec<bool>,
 }
 
 impl Instance {
@@ -83,7 +89,15 @@ impl Instance {
             tolerance: None,
             model: (info.new)(),
             outputs_stale: true,
+            derived: Vec::new(),
         };
+        let states = inst.model.state_indices();
+        inst.derived = info
+            .variables
+            .iter()
+            .enumerate()
+            .map(|(i, v)| matches!(v.causality, Causality::Output | Causality::Local | Causality::CalculatedParameter) && !states.contains(&i))
+            .collect();
         inst.reset_values();
         inst
     }
@@ -275,10 +289,16 @@ impl Instance {
     /// Reads the values of `vrs` of base type `base` into `out` (written only on success).
     pub fn get(&mut self, f: Func, base: BaseType, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         // Two passes, so that nothing is allocated and `out` is written only on success.
+        let mut derived = false;
         for &vr in vrs {
-            self.lookup(f, base, vr)?;
+            derived |= self.derived[self.lookup(f, base, vr)?];
         }
-        self.refresh()?;
+        // Outside initialization (where the calculated start values depend on the start
+        // values) states, inputs and parameters are current: only a derived variable
+        // needs the model evaluated.
+        if derived || self.state == State::InitializationMode {
+            self.refresh()?;
+        }
         for &vr in vrs {
             let i = self.lookup(f, base, vr)?;
             let v = self.values[i];
@@ -382,7 +402,8 @@ impl Instance {
             return self.error(&format!("fmi2DoStep from t = {t} s with h = {h} s: {e}; the state at t is kept"));
         }
         self.time = t + h;
-        self.outputs_stale = false;
+        // The states are written; the other outputs are computed when first read.
+        self.outputs_stale = true;
         if self.log_enabled_for("logStep") {
             let s = self.model.stats();
             self.log(
@@ -457,6 +478,9 @@ impl Instance {
             return self.error(&format!("{}: state {i} ({name}) = {} is not finite; nothing was set", f.name(), x[i]));
         }
         self.model.set_states(x);
+        for (&i, &v) in self.model.state_indices().iter().zip(x) {
+            self.values[i] = v;
+        }
         self.outputs_stale = true;
         Ok(())
     }

@@ -39,10 +39,13 @@
 //! off by 1.2e-5 of a signal's range, where the wheel-speed rows alone as `A` (scalar phi
 //! functions, the design before this one) left 8.6e-4, because the slip couples the wheel
 //! speeds into `dv_x/dt` with a large gain that the explicit part then carried (`cargo
-//! bench --bench step_floor`, here and at commit afd536a). The states outside the block
-//! must stay within the reach of an explicit method at the step size ([`EXPLICIT_REACH`],
-//! else [`Failure::ExplicitPartStiff`]), and a caller falls back to an implicit method when
-//! a call takes more than `max_steps`.
+//! bench --bench step_floor`, here and at commit afd536a). Only the block's `K` columns of
+//! the Jacobian are taken ([`OdeSystem::jacobian_columns`]: `K` dual directions instead of
+//! `N`). The states outside the block must stay within the reach of an explicit method at
+//! the step size (for the vehicle models the pose, which has no rate of its own: their
+//! tests check it on the Jacobian); where they do not, the steps shrink to the explicit
+//! stability limit, and the call gives up after `max_steps`, leaving the state, so that
+//! the caller takes an implicit method for it.
 //!
 //! A call divides its interval into equal steps, so that the phi functions are computed
 //! once per call and step size (after a rejection, or where fewer steps would do, the rest
@@ -64,10 +67,6 @@ use nalgebra::{SMatrix, SVector};
 use super::phi::{mul_vec, phis, Mat, Phis, Split};
 use super::rodas4::{error_norm, first_non_finite, non_finite_row, Failure, OdeSystem, Stats};
 
-/// Largest `|J_ii| (t1 - t0)` over the explicitly treated states that a call accepts: well
-/// inside the real stability interval of a fourth-order explicit method (-2.78).
-pub const EXPLICIT_REACH: f64 = 1.0;
-
 const INV_FACT: [f64; 4] = [1.0, 1.0, 0.5, 1.0 / 6.0];
 
 /// The linear part: the Jacobian's leading `K x K` block (`K = S + W`) with its phi
@@ -79,7 +78,8 @@ enum Block<const S: usize, const W: usize, const K: usize> {
 }
 
 impl<const S: usize, const W: usize, const K: usize> Block<S, W, K> {
-    fn new<const N: usize>(j: &SMatrix<f64, N, N>) -> Self {
+    /// From the Jacobian's first `K` columns (or more).
+    fn new<const N: usize, const C: usize>(j: &SMatrix<f64, N, C>) -> Self {
         let d = std::array::from_fn(|r| std::array::from_fn(|c| j[(r, c)]));
         let e = std::array::from_fn(|r| std::array::from_fn(|c| j[(r, S + c)]));
         let b = std::array::from_fn(|r| std::array::from_fn(|c| j[(S + r, c)]));
@@ -192,9 +192,10 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Default for
 }
 
 impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S, W, K> {
-    /// `(f, J)` at `(t, y)`, counted, or the component that is not finite.
-    fn checked_jacobian<Sys: OdeSystem<N>>(&mut self, sys: &Sys, t: f64, y: &SVector<f64, N>) -> Result<(SVector<f64, N>, SMatrix<f64, N, N>), Failure> {
-        let (f, j) = sys.jacobian(t, y);
+    /// `f` and the Jacobian's block columns at `(t, y)`, counted, or the component that is
+    /// not finite.
+    fn checked_jacobian<Sys: OdeSystem<N>>(&mut self, sys: &Sys, t: f64, y: &SVector<f64, N>) -> Result<(SVector<f64, N>, SMatrix<f64, N, K>), Failure> {
+        let (f, j) = sys.jacobian_columns::<K>(t, y);
         self.stats.jac_evals += 1;
         match non_finite_row(&f, &j) {
             Some(component) => Err(Failure::NonFinite { t, component }),
@@ -219,13 +220,7 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
             return Ok(());
         }
         let (f0, j) = self.checked_jacobian(sys, t0, y)?;
-        // The explicit part must stay within an explicit method's reach over the interval,
-        // or the steps shrink to its stability limit: a cheap refusal instead.
         let span = t1 - t0;
-        let rate = (K..N).map(|i| j[(i, i)].abs()).fold(0.0, f64::max);
-        if rate * span > EXPLICIT_REACH {
-            return Err(Failure::ExplicitPartStiff { t: t0, rate });
-        }
         let mut a = Block::<S, W, K>::new(&j);
         let (mut t, mut yn) = (t0, *y);
         // A proposal below the time's resolution here (left by a tiny first call) is
@@ -583,16 +578,27 @@ mod tests {
     }
 
     #[test]
-    fn a_stiff_state_outside_the_block_is_refused_leaving_the_state() {
-        // Block 0..2 of linear() (state 0 slow, 1 stiff); state 2 (-900 1/s over 10 ms) is
-        // then explicit: 9 times the explicit reach.
+    fn a_stiff_state_outside_the_block_costs_steps_or_gives_the_call_up_leaving_the_state() {
+        // Block 0..2 of linear() (state 0 slow, 1 stiff); state 2 is then explicit. At
+        // -900 1/s over 10 ms (9 times what a fourth-order explicit method is stable for in
+        // one step, 2.78) the steps shrink towards that limit and the result is still
+        // within the tolerance; at -9000 1/s the limit (0.3 ms) needs more than max_steps,
+        // and the call gives up, leaving the state and the proposals as they were.
         let sys = linear(2000.0, 900.0);
         let mut ig = Etdrk4::<4, 1, 1, 2>::default();
         let mut y = SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.0);
+        ig.integrate(&sys, &mut y, 0.0, 0.01).unwrap();
+        let x = exact(2000.0, 900.0, 0.01);
+        // Each step's local error within its tolerance (1e-6 absolute and relative).
+        let bound = ig.stats.steps as f64 * 1e-6 * (1.0 + x.amax());
+        assert!(ig.stats.steps > 4 && (y - x).amax() < bound, "{y:?} vs {x:?}: {:?}", ig.stats);
+        let sys = linear(2000.0, 9000.0);
+        let mut ig = Etdrk4::<4, 1, 1, 2>::default();
+        let mut y = SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.0);
         let r = ig.integrate(&sys, &mut y, 0.0, 0.01);
-        assert_eq!(r, Err(Failure::ExplicitPartStiff { t: 0.0, rate: 900.0 }));
+        assert!(matches!(r, Err(Failure::TooManySteps { .. })), "{r:?} {:?}", ig.stats);
         assert_eq!(y, SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.0));
-        assert_eq!((ig.h, ig.h_first, ig.stats.steps), (0.0, 0.0, 0));
+        assert_eq!((ig.h, ig.h_first), (0.0, 0.0));
     }
 
     #[test]

@@ -38,6 +38,13 @@ pub trait OdeSystem<const N: usize> {
     fn rhs(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
     /// `(f(t, y), df/dy(t, y))`.
     fn jacobian(&self, t: f64, y: &SVector<f64, N>) -> (SVector<f64, N>, SMatrix<f64, N, N>);
+    /// `f(t, y)` and the first `K` columns of `df/dy(t, y)`, the derivatives with respect
+    /// to the first `K` states (default: from [`OdeSystem::jacobian`]; a system can give
+    /// them at the cost of `K` directions instead of `N`).
+    fn jacobian_columns<const K: usize>(&self, t: f64, y: &SVector<f64, N>) -> (SVector<f64, N>, SMatrix<f64, N, K>) {
+        let (f, j) = self.jacobian(t, y);
+        (f, j.fixed_columns::<K>(0).into_owned())
+    }
     /// `df/dt(t, y)`, or `None` when the system is autonomous (the default).
     fn time_derivative(&self, _t: f64, _y: &SVector<f64, N>) -> Option<SVector<f64, N>> {
         None
@@ -90,9 +97,6 @@ pub enum Failure {
     Singular { t: f64, h: f64 },
     /// More steps than `max_steps` in one call.
     TooManySteps { t: f64, steps: u64 },
-    /// The part an exponential integrator treats explicitly is too stiff for the interval:
-    /// its largest diagonal rate `rate` (1/s) times the interval exceeds the method's reach.
-    ExplicitPartStiff { t: f64, rate: f64 },
 }
 
 impl std::fmt::Display for Failure {
@@ -104,7 +108,6 @@ impl std::fmt::Display for Failure {
             }
             Failure::Singular { t, h } => write!(f, "singular iteration matrix at t = {t} s, h = {h:e} s"),
             Failure::TooManySteps { t, steps } => write!(f, "more than {steps} steps in one call, stopped at t = {t} s"),
-            Failure::ExplicitPartStiff { t, rate } => write!(f, "the explicit part is stiff ({rate:e} 1/s) at t = {t} s"),
         }
     }
 }
@@ -191,7 +194,7 @@ pub(crate) fn first_non_finite<const N: usize>(v: &SVector<f64, N>) -> Option<us
 }
 
 /// The state component whose derivative or Jacobian row is not finite, if any.
-pub(crate) fn non_finite_row<const N: usize>(f: &SVector<f64, N>, j: &SMatrix<f64, N, N>) -> Option<usize> {
+pub(crate) fn non_finite_row<const N: usize, const C: usize>(f: &SVector<f64, N>, j: &SMatrix<f64, N, C>) -> Option<usize> {
     // A NaN or infinity makes the sum NaN or infinite; a finite sum clears all (the search
     // runs only when the sum is not finite, which an overflow alone may also cause).
     if (f.sum() + j.sum()).is_finite() {

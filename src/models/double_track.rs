@@ -286,7 +286,7 @@ mod tests {
             let mut x = dt::initial_state(&model.p, &u, speed, 0.03, 0.1, [3.0, -2.0, 0.7], [0.01, 0.02, -0.01, 0.03]);
             DoubleTrack::to_basis(&mut x);
             let sys = Ramp { model: &model, t0: 0.0, u0: u.to_array(), du: [0.0; NU] };
-            let (_, j) = sys.jacobian(0.0, &SVector::from(x));
+            let (f, j) = sys.jacobian(0.0, &SVector::from(x));
             for row in 0..N {
                 for col in k..N {
                     if row < k || row == col {
@@ -294,6 +294,11 @@ mod tests {
                     }
                 }
             }
+            // The integrator takes the block's columns alone, by 11 dual directions
+            // instead of 14: the same numbers.
+            let (fk, jk) = sys.jacobian_columns::<11>(0.0, &SVector::from(x));
+            assert_eq!(fk, f);
+            assert!((jk - j.fixed_columns::<11>(0)).amax() <= 1e-14 * j.amax(), "{jk} vs {j}");
         }
     }
 

@@ -61,7 +61,10 @@ pub trait Model: Send {
     /// Recomputes the outputs from the state and the current inputs in `values`.
     fn update_outputs(&mut self, values: &mut [f64]);
     /// Advances the state from `t` to `t + h` with the inputs of `values` held constant,
-    /// then updates the outputs. On error neither the state nor `values` change.
+    /// and writes the new state into `values`; every other computed variable is then
+    /// stale until [`Model::update_outputs`] (the caller computes them when they are
+    /// read, so that a master reading states only pays for no output evaluation). On
+    /// error neither the state nor `values` change.
     fn do_step(&mut self, values: &mut [f64], t: f64, h: f64) -> Result<(), String>;
     /// Total integrator work so far.
     fn stats(&self) -> Stats;

@@ -17,7 +17,7 @@ use num_dual::{Derivative, Dual64, DualSVec64};
 
 use super::wire::{Reader, Writer};
 use super::Model;
-use crate::integrator::{Etdrk4, Failure, OdeSystem, Rodas4, Stats};
+use crate::integrator::{Etdrk4, OdeSystem, Rodas4, Stats};
 use crate::physics::scalar::Real;
 
 /// An ODE model `dx/dt = f(x, u)`, `y = g(x, u)` with `N` continuous states and `NU`
@@ -109,6 +109,27 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> OdeSystem<N> for Ramp<
         let x: [DualSVec64<N>; N] = std::array::from_fn(|i| DualSVec64::new(y[i], Derivative::some(SVector::from_fn(|r, _| if r == i { 1.0 } else { 0.0 }))));
         let fx = eval_in_basis(self.model, &x, &u);
         let mut j = SMatrix::<f64, N, N>::zeros();
+        for (i, fi) in fx.iter().enumerate() {
+            if let Some(row) = &fi.eps.0 {
+                for (k, &d) in row.iter().enumerate() {
+                    j[(i, k)] = d;
+                }
+            }
+        }
+        (SVector::from(fx.map(|fi| fi.re)), j)
+    }
+    fn jacobian_columns<const K: usize>(&self, t: f64, y: &SVector<f64, N>) -> (SVector<f64, N>, SMatrix<f64, N, K>) {
+        // The same with K directions: the other states are constants of the evaluation.
+        let u: [DualSVec64<K>; NU] = lift(&self.u_at(t));
+        let x: [DualSVec64<K>; N] = std::array::from_fn(|i| {
+            if i < K {
+                DualSVec64::new(y[i], Derivative::some(SVector::from_fn(|r, _| if r == i { 1.0 } else { 0.0 })))
+            } else {
+                DualSVec64::from(y[i])
+            }
+        });
+        let fx = eval_in_basis(self.model, &x, &u);
+        let mut j = SMatrix::<f64, N, K>::zeros();
         for (i, fi) in fx.iter().enumerate() {
             if let Some(row) = &fi.eps.0 {
                 for (k, &d) in row.iter().enumerate() {
@@ -295,8 +316,6 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
                 let mut ye = y;
                 match exponential.integrate(&sys, &mut ye, t, t + h) {
                     Ok(()) => (y, done, backoff) = (ye, true, 0),
-                    // Refused before any step (one Jacobian spent): RODAS4 for this call.
-                    Err(Failure::ExplicitPartStiff { .. }) => fallbacks += 1,
                     // Gave up: RODAS4 for this call, and a rest for the next ones.
                     Err(_) => {
                         fallbacks += 1;
@@ -325,7 +344,9 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
                 values[M::INPUTS[j]] = sys.u0[j] + sys.du[j] * h;
             }
         }
-        self.update_outputs(values);
+        for i in 0..N {
+            values[M::STATES[i]] = self.x[i];
+        }
         Ok(())
     }
 

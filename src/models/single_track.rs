@@ -181,7 +181,7 @@ mod tests {
             let u = Inputs { delta_f: 0.05, tau_drive_r: tau.max(0.0), tau_brake_f: (-tau).max(0.0), mu: 1.0, ..Default::default() };
             let mut x = st::initial_state(&p, &u, v, beta, 0.1, [3.0, -2.0, 0.7]);
             x[s::OMEGA_F] *= omega_scale;
-            let (_, j) = System { p, u }.jacobian(&SVector::from(x));
+            let (f, j) = System { p, u }.jacobian(&SVector::from(x));
             for row in 0..N {
                 for col in k..N {
                     if row < k || row == col {
@@ -189,6 +189,13 @@ mod tests {
                     }
                 }
             }
+            // The integrator takes the block's columns alone, by 5 dual directions instead
+            // of 8: the same numbers.
+            let model = SingleTrack { p };
+            let sys = crate::models::ode::Ramp { model: &model, t0: 0.0, u0: u.to_array(), du: [0.0; NU] };
+            let (fk, jk) = sys.jacobian_columns::<5>(0.0, &SVector::from(x));
+            assert_eq!(fk, f);
+            assert!((jk - j.fixed_columns::<5>(0)).amax() <= 1e-14 * j.amax(), "{jk} vs {j}");
         }
     }
 
