@@ -69,7 +69,7 @@
 //! `+-(K_theta theta + D_theta q)/(2 (l_f + l_r))` per wheel, which we use. A load that
 //! would be negative is clamped to 0 (lift-off).
 
-use super::scalar::{c, Real};
+use super::scalar::{c, sin_cos, Real};
 use super::tire::{combined_forces, AxleTire, CombinedSlip, TireModel, Weighting};
 use super::wheel::{slip_angle, slip_ratio, spin_acceleration, to_wheel_frame, Spin};
 
@@ -554,7 +554,7 @@ pub fn rhs<T: Real>(pr: &Params, u: &Inputs<T>, x: &[T; N]) -> ([T; N], Diagnost
 
         // Kinematics of the contact point on V, then slips in the wheel frame.
         let (xi, yi) = pos[i];
-        let (sin_d, cos_d) = u.delta[i].sin_cos();
+        let (sin_d, cos_d) = sin_cos(u.delta[i]);
         let (v_xw, v_yw) = to_wheel_frame(v_x - r * yi, v_y + r * xi, cos_d, sin_d);
         let alpha = slip_angle(v_xw, v_yw, pr.v_low);
         let omega = x[s::OMEGA + i];
@@ -590,7 +590,7 @@ pub fn rhs<T: Real>(pr: &Params, u: &Inputs<T>, x: &[T; N]) -> ([T; N], Diagnost
     dx[s::P] = acc[4];
     dx[s::PHI] = p;
     dx[s::THETA] = q;
-    let (sin_psi, cos_psi) = psi.sin_cos();
+    let (sin_psi, cos_psi) = sin_cos(psi);
     dx[s::X] = v_x * cos_psi - v_y * sin_psi;
     dx[s::Y] = v_x * sin_psi + v_y * cos_psi;
     dx[s::PSI] = r;
@@ -610,7 +610,7 @@ pub fn initial_state(pr: &Params, u: &Inputs, v: f64, beta: f64, r: f64, pose: [
     x[s::THETA] = angles[2];
     x[s::Q] = angles[3];
     for (i, &(xi, yi)) in pr.wheel_positions().iter().enumerate() {
-        let (sin_d, cos_d) = u.delta[i].sin_cos();
+        let (sin_d, cos_d) = sin_cos(u.delta[i]);
         let (v_xw, _) = to_wheel_frame(v_x - r * yi, v_y + r * xi, cos_d, sin_d);
         x[s::OMEGA + i] = v_xw / pr.spin.r_w;
     }

@@ -12,6 +12,53 @@ pub fn c<T: Real>(x: f64) -> T {
     T::from(x)
 }
 
+/// `f(x)` for the scalar `x`, from `f(x.re) = f0` and `f'(x.re) = f1`: exact for `f64`
+/// (`T::NDERIV == 0`) and for first-order dual numbers (`T::NDERIV == 1`, every dual
+/// type the crate uses), where the derivative part is the chain rule's `f1 eps`. The
+/// caller takes `T`'s own function for higher orders.
+#[inline(always)]
+fn chain<T: Real>(x: T, f0: f64, f1: impl FnOnce() -> f64) -> T {
+    if T::NDERIV == 0 {
+        T::from(f0)
+    } else {
+        // (x - x.re) has zero real part and x's derivatives: the value is exactly f0.
+        T::from(f0) + (x - x.re()) * f1()
+    }
+}
+
+/// `sin(x)` by the libm crate's kernel (musl's), with exact first derivatives.
+#[inline]
+pub fn sin<T: Real>(x: T) -> T {
+    match T::NDERIV {
+        0 => T::from(libm::sin(x.re())),
+        1 => {
+            let (s, co) = libm::sincos(x.re());
+            chain(x, s, || co)
+        }
+        _ => x.sin(),
+    }
+}
+
+/// `(sin(x), cos(x))` by the libm crate's kernel, with exact first derivatives.
+#[inline]
+pub fn sin_cos<T: Real>(x: T) -> (T, T) {
+    if T::NDERIV > 1 {
+        return x.sin_cos();
+    }
+    let (s, co) = libm::sincos(x.re());
+    (chain(x, s, || co), chain(x, co, || -s))
+}
+
+/// `atan(x)` by the libm crate's kernel, with exact first derivatives.
+#[inline]
+pub fn atan<T: Real>(x: T) -> T {
+    if T::NDERIV > 1 {
+        return x.atan();
+    }
+    let r = x.re();
+    chain(x, libm::atan(r), || 1.0 / (1.0 + r * r))
+}
+
 /// Threshold below which the series of [`sinc`] and [`atanc`] are used. At `|x| < 1e-3`
 /// the first omitted series term is below `x^6/5040 < 2e-22`, far under f64 resolution of
 /// the leading 1, and the derivative's omitted term below `6x^5/5040 < 1.2e-18`.
@@ -28,14 +75,14 @@ pub fn sinc<T: Real>(x: T) -> T {
         let x2 = x * x;
         c::<T>(1.0) - x2 * (c::<T>(1.0 / 6.0) - x2 * (1.0 / 120.0))
     } else {
-        x.sin() / x
+        sin(x) / x
     }
 }
 
-/// `(sin(x), sinc(x))` from one sine: exactly `x.sin()` and [`sinc`]`(x)`.
+/// `(sin(x), sinc(x))` from one sine: exactly [`sin`]`(x)` and [`sinc`]`(x)`.
 #[inline]
 pub fn sin_sinc<T: Real>(x: T) -> (T, T) {
-    let s = x.sin();
+    let s = sin(x);
     if x.re().abs() < SERIES_BELOW {
         (s, sinc(x))
     } else {
@@ -54,7 +101,7 @@ pub fn atanc<T: Real>(x: T) -> T {
         let x2 = x * x;
         c::<T>(1.0) - x2 * (c::<T>(1.0 / 3.0) - x2 * (1.0 / 5.0))
     } else {
-        x.atan() / x
+        atan(x) / x
     }
 }
 
@@ -86,6 +133,26 @@ mod tests {
         }
         assert_eq!(sinc(0.0f64), 1.0);
         assert_eq!(atanc(0.0f64), 1.0);
+    }
+
+    #[test]
+    fn the_libm_helpers_agree_with_the_dual_numbers_own_functions() {
+        // Values within 2 ulps of the system libm's (both are within one ulp of the exact
+        // value), first derivatives by the chain rule to the same accuracy, for Dual64 and
+        // for a vector dual with two directions.
+        use num_dual::{Derivative, DualSVec64};
+        let close = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(1e-300);
+        for &x in &[-2.9, -1.0, -1e-3, 0.0, 2e-7, 0.4, 0.7853981633974483, 1.7, 2.8, 9.5] {
+            let d = Dual64::new(x, 1.0);
+            for (ours, theirs) in [(sin(d), d.sin()), (atan(d), d.atan()), (sin_cos(d).0, d.sin_cos().0), (sin_cos(d).1, d.sin_cos().1)] {
+                assert!(close(ours.re, theirs.re) && close(ours.eps, theirs.eps), "x = {x}: {ours:?} vs {theirs:?}");
+            }
+            let v = DualSVec64::<2>::new(x, Derivative::some(nalgebra::SVector::from([2.0, -0.5])));
+            let (ours, theirs) = (atan(v), v.atan());
+            let (a, b) = (ours.eps.0.unwrap(), theirs.eps.0.unwrap());
+            assert!(close(ours.re, theirs.re) && close(a[0], b[0]) && close(a[1], b[1]), "x = {x}: {ours:?} vs {theirs:?}");
+            assert!(close(sin(x), x.sin()) && close(atan(x), x.atan()));
+        }
     }
 
     #[test]

@@ -11,7 +11,7 @@
 //! eqs (1)-(2) read m (dv_x/dt - r v_y) = F_x - F_air,x and m (dv_y/dt + r v_x) =
 //! F_y - F_air,y, which is eq (5) multiplied out and free of its 1/v.
 
-use super::scalar::{c, Real};
+use super::scalar::{c, sin_cos, Real};
 use super::tire::{traction_ellipse, MagicFormula};
 use super::wheel::{slip_angle, slip_ratio, spin_acceleration, to_wheel_frame, Spin};
 
@@ -240,8 +240,8 @@ pub fn rhs<T: Real>(p: &Params, u: &Inputs<T>, x: &[T; N]) -> ([T; N], Diagnosti
     let (v_x, v_y, r) = (x[s::VX], x[s::VY], x[s::R]);
     let (omega_f, omega_r, psi) = (x[s::OMEGA_F], x[s::OMEGA_R], x[s::PSI]);
     let (fz_f, fz_r) = p.axle_loads();
-    let (sin_f, cos_f) = u.delta_f.sin_cos();
-    let (sin_r, cos_r) = u.delta_r.sin_cos();
+    let (sin_f, cos_f) = sin_cos(u.delta_f);
+    let (sin_r, cos_r) = sin_cos(u.delta_r);
 
     // Wheel kinematics, eqs (18)-(21), with the low-speed floor of the denominator.
     // The contact points move at (v_x, v_y + l r) in the body frame; rotate by -delta.
@@ -284,7 +284,7 @@ pub fn rhs<T: Real>(p: &Params, u: &Inputs<T>, x: &[T; N]) -> ([T; N], Diagnosti
     let d_omega_r = spin_acceleration(&spin, u.tau_drive_r, u.tau_brake_r, f_x_r, omega_r, c(fz_r));
 
     // Pose in the ground frame: d(x, y)/dt = R(psi) (v_x, v_y) = v (cos, sin)(psi + beta).
-    let (sin_psi, cos_psi) = psi.sin_cos();
+    let (sin_psi, cos_psi) = sin_cos(psi);
     let dx = v_x * cos_psi - v_y * sin_psi;
     let dy = v_x * sin_psi + v_y * cos_psi;
 

@@ -1,7 +1,7 @@
 //! Wheel kinematics, slip and spin dynamics shared by every model, with the low-speed
 //! treatment: a smooth floor of the slip denominators and sticking dry friction.
 
-use super::scalar::Real;
+use super::scalar::{atan, Real};
 
 /// Smooth floor of a non-negative speed `s`: `s` itself from `2 v_low` up, and below
 ///
@@ -26,7 +26,7 @@ pub fn speed_floor<T: Real>(s: T, v_low: f64) -> T {
 #[inline]
 pub fn slip_angle<T: Real>(v_xw: T, v_yw: T, v_low: f64) -> T {
     // floor >= v_low > 0: atan2(-v_yw, floor) = atan(-v_yw / floor), cheaper, and exactly odd in v_yw.
-    (-v_yw / speed_floor(v_xw.abs(), v_low)).atan()
+    atan(-v_yw / speed_floor(v_xw.abs(), v_low))
 }
 
 /// Slip ratio `(omega R - v_xw) / max(|omega R|, |v_xw|)` with the floored denominator.
