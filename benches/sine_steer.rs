@@ -6,8 +6,8 @@
 //!
 //! Run: `cargo bench --bench sine_steer`. Reports CPU time per manoeuvre (process CPU
 //! clock, median of repetitions) and the ratio. With the argument `once` it runs the
-//! SingleTrack manoeuvre once at the default tolerance and prints its work, for repeatable
-//! instruction counts: `valgrind --tool=callgrind <the binary that cargo bench --bench
+//! SingleTrack manoeuvre once at the default tolerance and prints its work (`once-double`:
+//! the DoubleTrack manoeuvre), for repeatable instruction counts: `valgrind --tool=callgrind <the binary that cargo bench --bench
 //! sine_steer --no-run names> once`, then `callgrind_annotate --inclusive=yes` on its output.
 
 use std::ffi::{c_void, CString};
@@ -94,6 +94,12 @@ fn main() {
     };
     let cb = Fmi2CallbackFunctions { logger: Some(logger), allocate_memory: None, free_memory: None, step_finished: None, component_environment: std::ptr::null_mut() };
     let guid = CString::new(md::GUID).unwrap();
+    if std::env::args().any(|a| a == "once-double") {
+        let guid_dt = CString::new(dt::GUID).unwrap();
+        let (r, s) = fmu_run(&cb, &guid_dt, &[dt::vr::DELTA_FL, dt::vr::DELTA_FR], dt::vr::R, &[], None);
+        println!("DoubleTrack.fmu, default tolerance: final r = {r:.9}; {} steps, {} rejected, {} RHS, {} Jacobians", s.steps, s.rejected, s.rhs_evals, s.jac_evals);
+        return;
+    }
     if std::env::args().any(|a| a == "once") {
         let (r, s) = fmu_run(&cb, &guid, &[vr::DELTA_F], vr::R, &[], None);
         println!("SingleTrack.fmu, default tolerance: final r = {r:.9}; {} steps, {} rejected, {} RHS, {} Jacobians", s.steps, s.rejected, s.rhs_evals, s.jac_evals);

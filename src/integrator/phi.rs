@@ -114,8 +114,10 @@ pub fn phis<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
     // 1e-16 (= inv[m + 1] ||X||^(m+1)).
     let xn = norm * scale;
     let mut terms = 1;
-    while terms < TERMS && inv[terms + 1] * xn.powi(terms as i32 + 1) > 1e-16 {
+    let mut xp = xn * xn; // ||X||^(terms + 1)
+    while terms < TERMS && inv[terms + 1] * xp > 1e-16 {
         terms += 1;
+        xp *= xn;
     }
     let zero = [[0.0; K]; K];
     let mut p3 = combine(0.0, &zero, 0.0, &zero, inv[terms]);
@@ -139,7 +141,11 @@ pub fn phis<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
         let q3 = combine(1.0, &q3, 0.125, &p3, 0.0);
         p = [q0, q1, q2, q3];
     }
-    p.iter().chain(half.iter()).flatten().flatten().all(|x| x.is_finite()).then_some(Phis { full: p, half })
+    // A NaN or infinity makes the sum non-finite (as may an overflow of finite entries,
+    // which the entry-by-entry check then clears).
+    let entries = || p.iter().chain(half.iter()).flatten().flatten();
+    let finite = entries().fold(0.0, |a, &x| a + x).is_finite() || entries().all(|x| x.is_finite());
+    finite.then_some(Phis { full: p, half })
 }
 
 /// A matrix `Z = [[D, E], [B, C]]` whose last `W` states are stiff (`C`) and whose first

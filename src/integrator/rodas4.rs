@@ -190,14 +190,16 @@ impl<const N: usize> Default for Rodas4<N> {
 
 /// Position of the first non-finite component of `v`, if any.
 pub(crate) fn first_non_finite<const N: usize>(v: &SVector<f64, N>) -> Option<usize> {
-    v.iter().position(|x| !x.is_finite())
+    v.as_slice().iter().position(|x| !x.is_finite())
 }
 
 /// The state component whose derivative or Jacobian row is not finite, if any.
 pub(crate) fn non_finite_row<const N: usize, const C: usize>(f: &SVector<f64, N>, j: &SMatrix<f64, N, C>) -> Option<usize> {
     // A NaN or infinity makes the sum NaN or infinite; a finite sum clears all (the search
     // runs only when the sum is not finite, which an overflow alone may also cause).
-    if (f.sum() + j.sum()).is_finite() {
+    // Plain slice sums: nalgebra's iterators cost about 5 times the instructions here.
+    let sum = |s: &[f64]| s.iter().fold(0.0, |a, &x| a + x);
+    if (sum(f.as_slice()) + sum(j.as_slice())).is_finite() {
         return None;
     }
     first_non_finite(f).or_else(|| j.iter().position(|x| !x.is_finite()).map(|p| p % N))
