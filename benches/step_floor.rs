@@ -14,7 +14,7 @@
 //! step, which follows a linear transient exactly; (d) the FMU's ETDRK4
 //! (src/integrator/etd.rs: the Jacobian's block of the body and wheel states as its linear
 //! part) at 1 or
-//! 2 fixed steps and as the FMU runs it (error-controlled, RODAS4 where it refuses) at rtol
+//! 2 fixed steps and as the FMU runs it (error-controlled, RODAS4 where it gives up) at rtol
 //! 1e-6 and 1e-5, and at 1e-10, where the FMU uses RODAS4 instead; and the cost of one step
 //! of each method.
 //!
@@ -154,8 +154,8 @@ fn exponential(rtol: f64) -> Etdrk4<N, S, W, K> {
     Etdrk4 { rtol, atol: SVector::from(NOMINALS) * rtol, rtol_weight: SVector::from(RTOL_WEIGHTS), ..Default::default() }
 }
 
-/// One communication step as the FMU takes it: ETDRK4, RODAS4 where ETDRK4 refuses or
-/// gives up (counted in `fallbacks`).
+/// One communication step as the FMU takes it: ETDRK4, RODAS4 where ETDRK4 gives up
+/// (counted in `fallbacks`).
 fn fmu_step(e: &mut Etdrk4<N, S, W, K>, r: &mut Rodas4<N>, fallbacks: &mut u64, sys: &System, x: &mut SVector<f64, N>, t0: f64, t1: f64) {
     let mut trial = e.clone();
     let mut y = *x;

@@ -357,3 +357,71 @@ fn a_state_set_in_model_exchange_is_read_back() {
     assert_eq!((get(c, vr::V_X), get(c, vr::R)), (15.0, 0.1));
     unsafe { fmi2FreeInstance(c) };
 }
+
+#[test]
+fn a_state_derivative_read_alone_after_a_step_is_current() {
+    // der(...) are locals computed by the model: a read of one alone after a step must
+    // evaluate it at the new state. der(psi) = r exactly, and r (a state) changes each
+    // step of the turn-in.
+    let host = Host::new();
+    let c = ready(&host);
+    let d = 0.05;
+    assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &d) }, 0);
+    for k in 0..5 {
+        assert_eq!(unsafe { fmi2DoStep(c, k as f64 * 0.01, 0.01, 1) }, 0);
+        let dpsi = get(c, vr::DER_PSI);
+        assert_eq!(dpsi, get(c, vr::R), "step {k}");
+    }
+    unsafe { fmi2FreeInstance(c) };
+}
+
+#[test]
+fn calculated_states_in_initialization_mode_follow_the_start_values() {
+    // In initialization mode v_x and the free-rolling wheel speeds are computed from the
+    // start values of v and beta: a read of them (states) must see a start value just set.
+    let host = Host::new();
+    let c = host.instantiate(&guid());
+    assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, 0);
+    assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
+    let v = 25.0;
+    assert_eq!(unsafe { fmi2SetReal(c, &vr::V, 1, &v) }, 0);
+    assert_eq!(get(c, vr::V_X), 25.0);
+    let r_w = get(c, vr::R_W);
+    assert!((get(c, vr::OMEGA_F) - 25.0 / r_w).abs() <= 1e-12 * 25.0 / r_w);
+    unsafe { fmi2FreeInstance(c) };
+}
+
+#[test]
+fn a_state_serializes_after_a_refused_non_finite_output_was_left_behind() {
+    // mu = 1e308 makes the forces overflow: the read of F_y_f is refused. After mu = 1 and
+    // a step, every output is finite again once computed; the stale NaN left in the value
+    // array is no part of the state and must not block its serialization.
+    let host = Host::new();
+    let c = ready(&host);
+    let d = 0.05;
+    assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &d) }, 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.01, 1) }, 0);
+    let big = 1e308;
+    assert_eq!(unsafe { fmi2SetReal(c, &vr::MU, 1, &big) }, 0);
+    let mut f = 0.0;
+    assert_eq!(unsafe { fmi2GetReal(c, &vr::F_Y_F, 1, &mut f) }, 3, "a non-finite output is refused");
+    let one = 1.0;
+    assert_eq!(unsafe { fmi2SetReal(c, &vr::MU, 1, &one) }, 0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.01, 0.01, 1) }, 0, "{}", host.last());
+    let mut s: Fmi2FmuState = ptr::null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(c, &mut s) }, 0);
+    let mut n = 0usize;
+    assert_eq!(unsafe { fmi2SerializedFMUstateSize(c, s, &mut n) }, 0, "{}", host.last());
+    let mut bytes = vec![0 as c_char; n];
+    assert_eq!(unsafe { fmi2SerializeFMUstate(c, s, bytes.as_mut_ptr(), n) }, 0, "{}", host.last());
+    // The restored state reads the same, finite outputs as the original.
+    let (fy, ay) = (get(c, vr::F_Y_F), get(c, vr::A_Y));
+    assert!(fy.is_finite() && ay.is_finite());
+    let mut s2: Fmi2FmuState = ptr::null_mut();
+    assert_eq!(unsafe { fmi2DeSerializeFMUstate(c, bytes.as_ptr(), n, &mut s2) }, 0, "{}", host.last());
+    assert_eq!(unsafe { fmi2SetFMUstate(c, s2) }, 0, "{}", host.last());
+    assert_eq!((get(c, vr::F_Y_F), get(c, vr::A_Y)), (fy, ay));
+    unsafe { fmi2FreeFMUstate(c, &mut s) };
+    unsafe { fmi2FreeFMUstate(c, &mut s2) };
+    unsafe { fmi2FreeInstance(c) };
+}

@@ -269,6 +269,16 @@ impl Instance {
         }
     }
 
+    /// Makes the model's state current for functions that evaluate the model themselves
+    /// (continuous states, directional and output derivatives): in initialization mode the
+    /// state follows from the start values; elsewhere it is always current.
+    fn refresh_state(&mut self) -> FmiResult {
+        if self.state == State::InitializationMode {
+            self.refresh()?;
+        }
+        Ok(())
+    }
+
     /// Makes the outputs consistent with the current inputs and parameters.
     fn refresh(&mut self) -> FmiResult {
         if !self.outputs_stale {
@@ -489,7 +499,7 @@ impl Instance {
         let f = Func::GetContinuousStates;
         self.require(f, FmuType::ModelExchange)?;
         self.check_nx(f, out.len())?;
-        self.refresh()?;
+        self.refresh_state()?;
         self.model.states(out);
         Ok(())
     }
@@ -498,6 +508,7 @@ impl Instance {
         let f = Func::GetDerivatives;
         self.require(f, FmuType::ModelExchange)?;
         self.check_nx(f, out.len())?;
+        self.refresh_state()?;
         self.model.derivatives(&self.values, out);
         if let Some(i) = out.iter().position(|v| !v.is_finite()) {
             let name = self.info.variables[self.model.derivative_indices()[i]].name;
@@ -611,8 +622,12 @@ impl Instance {
     /// Checks that `s` belongs to this instance's model before it is serialized.
     pub fn serialize_fmu_state(&self, f: Func, s: &FmuState) -> FmiResult<Vec<u8>> {
         self.check_state_fits(f, s)?;
+        // Derived values of a state whose outputs are stale are recomputed before any get
+        // reads them: a non-finite one left from earlier inputs (a get refused it) is no
+        // part of the state, and goes out as 0.
+        let stale = |i: usize| s.outputs_stale && self.derived[i];
         // fmi2DeSerializeFMUstate accepts only finite values: refuse here what it would.
-        if let Some(i) = s.values.iter().position(|v| !v.is_finite()) {
+        if let Some(i) = (0..s.values.len()).find(|&i| !s.values[i].is_finite() && !stale(i)) {
             return self.error(&format!(
                 "{}: {} = {} is not finite in this FMU state, which therefore cannot be serialized",
                 f.name(),
@@ -620,7 +635,14 @@ impl Instance {
                 s.values[i]
             ));
         }
-        Ok(s.serialize())
+        if s.values.iter().all(|v| v.is_finite()) {
+            return Ok(s.serialize());
+        }
+        let mut clean = s.clone();
+        for v in clean.values.iter_mut().filter(|v| !v.is_finite()) {
+            *v = 0.0;
+        }
+        Ok(clean.serialize())
     }
 
     pub fn deserialize_fmu_state(&self, bytes: &[u8]) -> FmiResult<FmuState> {
@@ -666,7 +688,7 @@ impl Instance {
         for &vr in unknowns {
             u_idx.push(self.lookup(f, BaseType::Real, vr)?);
         }
-        self.refresh()?;
+        self.refresh_state()?;
         let mut tmp = vec![0.0; unknowns.len()];
         if let Err(k) = self.model.directional_derivative(&self.values, &k_idx, dv, &u_idx, &mut tmp) {
             return self.error(&format!(
@@ -732,7 +754,7 @@ impl Instance {
             }
             idx.push(i);
         }
-        self.refresh()?;
+        self.refresh_state()?;
         let mut tmp = vec![0.0; vrs.len()];
         if let Err(k) = self.model.output_derivatives(&self.values, &idx, &mut tmp) {
             return self.error(&format!("{}: {} is not computed from the states and inputs", f.name(), self.name_of(idx[k])));

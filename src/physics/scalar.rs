@@ -52,10 +52,11 @@ pub fn sin_cos<T: Real>(x: T) -> (T, T) {
 /// `atan(x)` by the libm crate's kernel, with exact first derivatives.
 #[inline]
 pub fn atan<T: Real>(x: T) -> T {
-    if T::NDERIV > 1 {
+    let r = x.re();
+    // (x - x.re) is not finite at an infinite x: the dual type's own function there.
+    if T::NDERIV > 1 || !r.is_finite() {
         return x.atan();
     }
-    let r = x.re();
     chain(x, libm::atan(r), || 1.0 / (1.0 + r * r))
 }
 
