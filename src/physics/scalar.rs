@@ -53,11 +53,12 @@ pub fn sin_cos<T: Real>(x: T) -> (T, T) {
 #[inline]
 pub fn atan<T: Real>(x: T) -> T {
     let r = x.re();
-    // (x - x.re) is not finite at an infinite x: the dual type's own function there.
-    if T::NDERIV > 1 || !r.is_finite() {
-        return x.atan();
+    match T::NDERIV {
+        0 => T::from(libm::atan(r)),
+        // (x - x.re) is not finite at an infinite x: the dual type's own function there.
+        1 if r.is_finite() => chain(x, libm::atan(r), || 1.0 / (1.0 + r * r)),
+        _ => x.atan(),
     }
-    chain(x, libm::atan(r), || 1.0 / (1.0 + r * r))
 }
 
 /// Threshold below which the series of [`sinc`] and [`atanc`] are used. At `|x| < 1e-3`
@@ -154,6 +155,9 @@ mod tests {
             assert!(close(ours.re, theirs.re) && close(a[0], b[0]) && close(a[1], b[1]), "x = {x}: {ours:?} vs {theirs:?}");
             assert!(close(sin(x), x.sin()) && close(atan(x), x.atan()));
         }
+        // atan at an infinite argument: pi/2 with a zero derivative, as the dual type's.
+        let inf = atan(Dual64::new(f64::INFINITY, 1.0));
+        assert_eq!((inf.re, inf.eps), (std::f64::consts::FRAC_PI_2, 0.0));
     }
 
     #[test]
