@@ -104,22 +104,11 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize> OdeSystem<N> for Ramp<
         SVector::from(eval_in_basis(self.model, &(*y).into(), &self.u_at(t)))
     }
     fn jacobian(&self, t: f64, y: &SVector<f64, N>) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
-        // num_dual::jacobian's seeding, with the result read straight into (f, J).
-        let u: [DualSVec64<N>; NU] = lift(&self.u_at(t));
-        let x: [DualSVec64<N>; N] = std::array::from_fn(|i| DualSVec64::new(y[i], Derivative::some(SVector::from_fn(|r, _| if r == i { 1.0 } else { 0.0 }))));
-        let fx = eval_in_basis(self.model, &x, &u);
-        let mut j = SMatrix::<f64, N, N>::zeros();
-        for (i, fi) in fx.iter().enumerate() {
-            if let Some(row) = &fi.eps.0 {
-                for (k, &d) in row.iter().enumerate() {
-                    j[(i, k)] = d;
-                }
-            }
-        }
-        (SVector::from(fx.map(|fi| fi.re)), j)
+        self.jacobian_columns::<N>(t, y)
     }
     fn jacobian_columns<const K: usize>(&self, t: f64, y: &SVector<f64, N>) -> (SVector<f64, N>, SMatrix<f64, N, K>) {
-        // The same with K directions: the other states are constants of the evaluation.
+        // num_dual::jacobian's seeding over the first K states (the others are constants of
+        // the evaluation), with the result read straight into (f, J).
         let u: [DualSVec64<K>; NU] = lift(&self.u_at(t));
         let x: [DualSVec64<K>; N] = std::array::from_fn(|i| {
             if i < K {
