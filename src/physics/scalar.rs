@@ -144,7 +144,7 @@ mod tests {
         // for a vector dual with two directions.
         use num_dual::{Derivative, DualSVec64};
         let close = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(1e-300);
-        for &x in &[-2.9, -1.0, -1e-3, 0.0, 2e-7, 0.4, 0.7853981633974483, 1.7, 2.8, 9.5] {
+        for &x in &[-2.9, -1.0, -1e-3, 0.0, 2e-7, 0.4, std::f64::consts::FRAC_PI_4, 1.7, 2.8, 9.5] {
             let d = Dual64::new(x, 1.0);
             for (ours, theirs) in [(sin(d), d.sin()), (atan(d), d.atan()), (sin_cos(d).0, d.sin_cos().0), (sin_cos(d).1, d.sin_cos().1)] {
                 assert!(close(ours.re, theirs.re) && close(ours.eps, theirs.eps), "x = {x}: {ours:?} vs {theirs:?}");
