@@ -17,7 +17,7 @@ pub fn c<T: Real>(x: f64) -> T {
 /// type the crate uses), where the derivative part is the chain rule's `f1 eps`. The
 /// caller takes `T`'s own function for higher orders.
 #[inline(always)]
-fn chain<T: Real>(x: T, f0: f64, f1: impl FnOnce() -> f64) -> T {
+pub fn chain<T: Real>(x: T, f0: f64, f1: impl FnOnce() -> f64) -> T {
     if T::NDERIV == 0 {
         T::from(f0)
     } else {

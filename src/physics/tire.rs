@@ -1,6 +1,8 @@
 //! Simplified Pacejka Magic Formula and the traction ellipse of the CTU report (eqs 7-17).
 
-use super::scalar::{atanc, c, sin_sinc, sinc, Real};
+use num_dual::Dual64;
+
+use super::scalar::{atanc, c, chain, sin_sinc, sinc, Real};
 
 /// Coefficients of the simplified Magic Formula for one direction of one tire.
 ///
@@ -31,6 +33,19 @@ impl MagicFormula {
     /// ```
     #[inline]
     pub fn normalised<T: Real>(&self, s: T) -> (T, T) {
+        // A function of one variable: for a first-order dual with any number of
+        // directions, one evaluation with a single direction and the chain rule give the
+        // same first derivatives at a fraction of the cost of carrying them all through.
+        if T::NDERIV == 1 {
+            let (f, fs) = self.normalised_of(Dual64::new(s.re(), 1.0));
+            return (chain(s, f.re, || f.eps), chain(s, fs.re, || fs.eps));
+        }
+        self.normalised_of(s)
+    }
+
+    /// [`MagicFormula::normalised`], evaluated in `T` itself.
+    #[inline]
+    fn normalised_of<T: Real>(&self, s: T) -> (T, T) {
         let bs = s * self.b;
         let dphi_ds = (c::<T>(1.0 - self.e) + atanc(bs) * self.e) * self.b; // phi / s
         let phi = s * dphi_ds;
@@ -93,6 +108,30 @@ mod tests {
                 let (f, fs) = m.normalised(s);
                 assert_relative_eq!(f, direct(m, s), max_relative = 1e-13);
                 assert_relative_eq!(fs * s, direct(m, s), max_relative = 1e-13);
+            }
+        }
+    }
+
+    #[test]
+    fn the_single_direction_evaluation_gives_every_direction_s_derivative() {
+        // normalised() evaluates a first-order dual argument with one direction and the
+        // chain rule; carrying all directions through gives the same derivatives, to the
+        // accuracy of the derivative of atan(x)/x and sin(x)/x just above their series
+        // threshold |x| = 1e-3: (x atan'(x) - atan(x))/x^2 cancels to eps/x^2 = 2e-10.
+        use nalgebra::SVector;
+        use num_dual::{Derivative, DualSVec64};
+        for &s in &[-0.4, -1e-4, 0.0, 3e-4, 0.05, 0.9] {
+            let x = DualSVec64::<3>::new(s, Derivative::some(SVector::from([1.0, -2.5, 0.25])));
+            for m in [&LONG, &LAT] {
+                let (f, fs) = m.normalised(x);
+                let (g, gs) = m.normalised_of(x);
+                for (a, b) in [(f, g), (fs, gs)] {
+                    assert_relative_eq!(a.re, b.re, max_relative = 1e-15);
+                    let (da, db) = (a.eps.0.unwrap(), b.eps.0.unwrap());
+                    for k in 0..3 {
+                        assert_relative_eq!(da[k], db[k], max_relative = 1e-9, epsilon = 1e-12);
+                    }
+                }
             }
         }
     }
