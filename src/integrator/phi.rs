@@ -170,7 +170,7 @@ fn phis_taylor<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
 }
 
 /// `phi_0..3(z)` of a real scalar: the recurrence from `e^z` where it cancels little
-/// (`|z| >= 1`: at most a factor 4 lost, at z = -1), else `phi_3` by its Taylor series
+/// (`|z| >= 1`: within about 6 ulps, worst for phi_3 just above z = 1), else `phi_3` by its Taylor series
 /// (17 terms: the first omitted one is below `1/20! < 5e-19` of the leading `1/3!`) and
 /// `phi_k = z phi_{k+1} + 1/k!`.
 fn scalar_phis(z: f64) -> [f64; 4] {
@@ -199,7 +199,10 @@ fn scalar_phis(z: f64) -> [f64; 4] {
 /// ```
 ///
 /// `None` (the caller takes Taylor and doubling) where the eigenvalues are complex or
-/// closer than 1e-2 of their size, where the divided difference would cancel.
+/// closer than 1e-2 of their size or of the coupling `|b| + |c|` (up to 1), where the
+/// divided difference would cancel: a random sweep of 9,500 matrices against a 90-digit
+/// reference found the closed form within 1.2e-13 of each matrix's size where Taylor and
+/// doubling are accurate (independent review).
 fn phis_2x2<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
     if K != 2 {
         return None;
@@ -215,7 +218,11 @@ fn phis_2x2<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
     let l1 = half_tr + root.copysign(half_tr);
     let det = a * d - b * c;
     let l2 = if l1 != 0.0 { det / l1 } else { half_tr - root.copysign(half_tr) };
-    if !(2.0 * root > 1e-2 * l1.abs().max(l2.abs())) || !l2.is_finite() {
+    // The divided difference's error is about eps |f| / gap, and a non-normal block carries
+    // it into the result as eps |b + c| / gap: the gap must be large against the coupling
+    // too (up to 1, where the eigenvalues' size takes over).
+    let size = l1.abs().max(l2.abs()).max((b.abs() + c.abs()).min(1.0));
+    if !(2.0 * root > 1e-2 * size) || !l2.is_finite() {
         return None;
     }
     let gap = l1 - l2;
@@ -369,6 +376,16 @@ mod tests {
         // Complex or nearly equal eigenvalues: no closed form (the series instead).
         assert!(phis_2x2(&[[-8.0, 3.0], [-2.0, -8.5]]).is_none());
         assert!(phis_2x2(&[[-8.0, 0.0], [0.0, -8.01]]).is_none());
+        // Small eigenvalues 1 % apart under a coupling a thousand times larger: the divided
+        // difference would cancel to eps |b| / gap = 2e-11 (the review's reproduction:
+        // 7.2e-12 off where the series is within 1e-16); and eigenvalues that lose digits to
+        // a cancelling discriminant (1.2e-6 and 1.04e-6: 5.5e-10 off). Both take the series.
+        assert!(phis_2x2(&[[-1e-3, 1.0], [0.0, -1.0102e-3]]).is_none());
+        assert!(phis_2x2(&[[-0.0708398, -0.0075849], [0.661634, 0.0708421]]).is_none());
+        for z in [[[-1e-3, 1.0], [0.0, -1.0102e-3]], [[-0.0708398, -0.0075849], [0.661634, 0.0708421]]] {
+            let (p, t) = (phis(&z).unwrap(), phis_taylor(&z).unwrap());
+            assert_eq!(p, t);
+        }
     }
 
     #[test]
