@@ -141,9 +141,26 @@ fn phis_taylor<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
         xp *= xn;
     }
     let zero = [[0.0; K]; K];
-    let mut p3 = combine(0.0, &zero, 0.0, &zero, inv[terms]);
-    for j in (0..terms).rev() {
-        p3 = combine(1.0, &mul(&x, &p3), 0.0, &zero, inv[j]);
+    // p3 = sum_{j <= terms} X^j / (j + 3)!: by Paterson and Stockmeyer's scheme, Horner in
+    // X^3 over blocks c_3k I + c_3k+1 X + c_3k+2 X^2, where it takes fewer products (2 +
+    // terms/3 instead of terms, from 4 terms on) and the products dominate the blocks'
+    // sums (K >= 4: DoubleTrack's 7 x 7 and 4 x 4 blocks, 160 to 145 million instructions
+    // on the sine steer; SingleTrack's 3 x 3 one was 0.4 % slower), else by Horner in X.
+    let mut p3;
+    if terms >= 4 && K >= 4 {
+        let x2 = mul(&x, &x);
+        let x3 = mul(&x2, &x);
+        let c = |j: usize| if j <= terms { inv[j] } else { 0.0 };
+        let block = |k: usize| combine(c(3 * k + 1), &x, c(3 * k + 2), &x2, c(3 * k));
+        p3 = block(terms / 3);
+        for k in (0..terms / 3).rev() {
+            p3 = axpy(&mul(&p3, &x3), 1.0, &block(k));
+        }
+    } else {
+        p3 = combine(0.0, &zero, 0.0, &zero, inv[terms]);
+        for j in (0..terms).rev() {
+            p3 = combine(1.0, &mul(&x, &p3), 0.0, &zero, inv[j]);
+        }
     }
     let p2 = combine(1.0, &mul(&x, &p3), 0.0, &zero, 0.5);
     let p1 = combine(1.0, &mul(&x, &p2), 0.0, &zero, 1.0);
