@@ -5,7 +5,8 @@
 //! ```
 //!
 //! Scaling and doubling (Skaflestad & Wright, Appl. Numer. Math. 59, 2009): `X = Z / 2^s`
-//! with `||X||_inf <= 1/2`, `phi_3(X)` by its Taylor series (Horner, up to degree 10: the
+//! with `||X||_inf <= 1/2`, `phi_3(X)` by its Taylor series (Horner, or Paterson and
+//! Stockmeyer's scheme for blocks from 4 x 4 on; up to degree 10: the
 //! first omitted term is below `(1/2)^11 / 14! < 6e-15` of `phi_3(0) = 1/6`; fewer terms
 //! where `||X||` is smaller), `phi_2..0(X)` by the
 //! recurrence above, then `s` times
