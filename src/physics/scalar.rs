@@ -139,7 +139,7 @@ mod tests {
 
     #[test]
     fn the_libm_helpers_agree_with_the_dual_numbers_own_functions() {
-        // Values within 2 ulps of the system libm's (both are within one ulp of the exact
+        // Values within 4 ulps of the system libm's (both are within one ulp of the exact
         // value), first derivatives by the chain rule to the same accuracy, for Dual64 and
         // for a vector dual with two directions.
         use num_dual::{Derivative, DualSVec64};
