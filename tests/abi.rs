@@ -63,6 +63,16 @@ fn ready(host: &Host) -> Fmi2Component {
     c
 }
 
+/// Sets one real, which must succeed.
+fn set(c: Fmi2Component, r: u32, v: f64) {
+    assert_eq!(unsafe { fmi2SetReal(c, &r, 1, &v) }, 0);
+}
+
+/// One 10 ms communication step from `t`, which must succeed.
+fn step(c: Fmi2Component, t: f64) {
+    assert_eq!(unsafe { fmi2DoStep(c, t, 0.01, 1) }, 0);
+}
+
 fn get(c: Fmi2Component, r: u32) -> f64 {
     let mut v = f64::NAN;
     assert_eq!(unsafe { fmi2GetReal(c, &r, 1, &mut v) }, 0);
@@ -320,14 +330,12 @@ fn outputs_read_after_a_step_are_those_of_the_new_state() {
     // that reads states only would.
     let host = Host::new();
     let c = ready(&host);
-    let d = 0.05;
-    assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &d) }, 0);
+    set(c, vr::DELTA_F, 0.05);
     for k in 0..20 {
         if k == 10 {
-            let d = -0.05;
-            assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &d) }, 0);
+            set(c, vr::DELTA_F, -0.05);
         }
-        assert_eq!(unsafe { fmi2DoStep(c, k as f64 * 0.01, 0.01, 1) }, 0);
+        step(c, k as f64 * 0.01);
         let (v_x, v_y, r) = (get(c, vr::V_X), get(c, vr::V_Y), get(c, vr::R));
         let (a_x, a_y) = (get(c, vr::A_X), get(c, vr::A_Y));
         let (dv_x, dv_y) = (get(c, vr::DER_V_X), get(c, vr::DER_V_Y));
@@ -365,10 +373,9 @@ fn a_state_derivative_read_alone_after_a_step_is_current() {
     // step of the turn-in.
     let host = Host::new();
     let c = ready(&host);
-    let d = 0.05;
-    assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &d) }, 0);
+    set(c, vr::DELTA_F, 0.05);
     for k in 0..5 {
-        assert_eq!(unsafe { fmi2DoStep(c, k as f64 * 0.01, 0.01, 1) }, 0);
+        step(c, k as f64 * 0.01);
         let dpsi = get(c, vr::DER_PSI);
         assert_eq!(dpsi, get(c, vr::R), "step {k}");
     }
@@ -383,8 +390,7 @@ fn calculated_states_in_initialization_mode_follow_the_start_values() {
     let c = host.instantiate(&guid());
     assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, 0);
     assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
-    let v = 25.0;
-    assert_eq!(unsafe { fmi2SetReal(c, &vr::V, 1, &v) }, 0);
+    set(c, vr::V, 25.0);
     assert_eq!(get(c, vr::V_X), 25.0);
     let r_w = get(c, vr::R_W);
     assert!((get(c, vr::OMEGA_F) - 25.0 / r_w).abs() <= 1e-12 * 25.0 / r_w);
@@ -398,15 +404,12 @@ fn a_state_serializes_after_a_refused_non_finite_output_was_left_behind() {
     // array is no part of the state and must not block its serialization.
     let host = Host::new();
     let c = ready(&host);
-    let d = 0.05;
-    assert_eq!(unsafe { fmi2SetReal(c, &vr::DELTA_F, 1, &d) }, 0);
-    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.01, 1) }, 0);
-    let big = 1e308;
-    assert_eq!(unsafe { fmi2SetReal(c, &vr::MU, 1, &big) }, 0);
+    set(c, vr::DELTA_F, 0.05);
+    step(c, 0.0);
+    set(c, vr::MU, 1e308);
     let mut f = 0.0;
     assert_eq!(unsafe { fmi2GetReal(c, &vr::F_Y_F, 1, &mut f) }, 3, "a non-finite output is refused");
-    let one = 1.0;
-    assert_eq!(unsafe { fmi2SetReal(c, &vr::MU, 1, &one) }, 0);
+    set(c, vr::MU, 1.0);
     assert_eq!(unsafe { fmi2DoStep(c, 0.01, 0.01, 1) }, 0, "{}", host.last());
     let mut s: Fmi2FmuState = ptr::null_mut();
     assert_eq!(unsafe { fmi2GetFMUstate(c, &mut s) }, 0);
