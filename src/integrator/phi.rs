@@ -90,6 +90,17 @@ pub struct Phis<const K: usize> {
     pub half: [Mat<K>; 4],
 }
 
+impl<const K: usize> Phis<K> {
+    /// `self` if every entry is finite.
+    fn finite(self) -> Option<Self> {
+        // A NaN or infinity makes the sum non-finite (as may an overflow of finite
+        // entries, which the entry-by-entry check then clears).
+        let entries = || self.full.iter().chain(self.half.iter()).flatten().flatten();
+        let finite = entries().fold(0.0, |a, &x| a + x).is_finite() || entries().all(|x| x.is_finite());
+        finite.then_some(self)
+    }
+}
+
 /// Most Taylor terms of `phi_3(X)`, those for `||X||_inf = 1/2` (module docs).
 const TERMS: usize = 10;
 
@@ -180,11 +191,7 @@ fn phis_taylor<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
         let q3 = combine(1.0, &q3, 0.125, &p3, 0.0);
         p = [q0, q1, q2, q3];
     }
-    // A NaN or infinity makes the sum non-finite (as may an overflow of finite entries,
-    // which the entry-by-entry check then clears).
-    let entries = || p.iter().chain(half.iter()).flatten().flatten();
-    let finite = entries().fold(0.0, |a, &x| a + x).is_finite() || entries().all(|x| x.is_finite());
-    finite.then_some(Phis { full: p, half })
+    Phis { full: p, half }.finite()
 }
 
 /// `phi_0..3(z)` of a real scalar: the recurrence from `e^z` where it cancels little
@@ -252,8 +259,7 @@ fn phis_2x2<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
             std::array::from_fn(|i| std::array::from_fn(|j| c1 * z[i][j] * scale + if i == j { c0 } else { 0.0 }))
         })
     };
-    let p = Phis { full: of(1.0), half: of(0.5) };
-    p.full.iter().chain(p.half.iter()).flatten().flatten().all(|x| x.is_finite()).then_some(p)
+    Phis { full: of(1.0), half: of(0.5) }.finite()
 }
 
 /// A matrix `Z = [[D, E], [B, C]]` whose last `W` states are stiff (`C`) and whose first
@@ -362,7 +368,7 @@ mod tests {
     use super::*;
     use nalgebra::SMatrix;
 
-    fn scalar_phis(z: f64) -> [f64; 4] {
+    fn closed_phis(z: f64) -> [f64; 4] {
         // Closed forms; they cancel little for these arguments (|z| >= 0.35).
         let e = z.exp();
         [e, (e - 1.0) / z, (e - 1.0 - z) / (z * z), (e - 1.0 - z - z * z / 2.0) / (z * z * z)]
@@ -409,13 +415,13 @@ mod tests {
     #[test]
     fn scalar_phi_functions_are_continuous_across_the_series_threshold() {
         for &z in &[-1.0 - 1e-12, -1.0 + 1e-12, 1.0 - 1e-12, 1.0 + 1e-12] {
-            let (a, b) = (scalar_phis(z), super::scalar_phis(z));
+            let (a, b) = (closed_phis(z), scalar_phis(z));
             for k in 0..4 {
                 assert!((a[k] - b[k]).abs() <= 1e-14 * a[k].abs(), "phi_{k}({z}): {} vs {}", a[k], b[k]);
             }
         }
         for &z in &[-0.999, -0.3, -1e-6, 0.0, 0.5] {
-            let p = super::scalar_phis(z);
+            let p = scalar_phis(z);
             let mut m = SMatrix::<f64, 1, 1>::new(z).exp()[(0, 0)];
             assert!((p[0] - m).abs() <= 1e-15 * m, "exp({z})");
             // phi_1 = (e^z - 1)/z, by the series: against its definition where it is exact.
@@ -424,7 +430,7 @@ mod tests {
                 assert!((p[1] - m).abs() <= 1e-14 * m, "phi_1({z})");
             }
         }
-        assert_eq!(super::scalar_phis(0.0), [1.0, 1.0, 0.5, 1.0 / 6.0]);
+        assert_eq!(scalar_phis(0.0), [1.0, 1.0, 0.5, 1.0 / 6.0]);
     }
 
     #[test]
@@ -436,7 +442,7 @@ mod tests {
         }
         let p = phis(&z).unwrap();
         for i in 0..3 {
-            let (f, h) = (scalar_phis(d[i]), scalar_phis(d[i] / 2.0));
+            let (f, h) = (closed_phis(d[i]), closed_phis(d[i] / 2.0));
             for k in 0..4 {
                 assert!((p.full[k][i][i] - f[k]).abs() <= 1e-13 * f[k].abs(), "phi_{k}({})", d[i]);
                 assert!((p.half[k][i][i] - h[k]).abs() <= 1e-13 * h[k].abs(), "phi_{k}({}/2)", d[i]);
