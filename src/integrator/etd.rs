@@ -219,9 +219,9 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         if t1 <= t0 {
             return Ok(());
         }
-        let (f0, j) = self.checked_jacobian(sys, t0, y)?;
         let span = t1 - t0;
-        let mut a = Block::<S, W, K>::new(&j);
+        // A and n(t, yn), valid for the current yn.
+        let (mut a, mut fn0) = self.linear_part(sys, t0, y)?;
         let (mut t, mut yn) = (t0, *y);
         // A proposal below the time's resolution here (left by a tiny first call) is
         // no proposal: it could only fail as too small a step.
@@ -232,7 +232,6 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         }
         let mut h_first = None;
         let mut attempts = 0u64;
-        let mut fn0 = f0 - a.apply(&yn); // n(t, yn), valid for the current yn
         let mut a_at = t0; // where A was taken
         let mut a_h = f64::INFINITY; // the first step tried with it (infinite: none yet)
         let mut hs = 0.0; // the equal steps the rest of the interval is divided into; 0: divide
@@ -273,20 +272,23 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
             let t_end = if last { t1 } else { t + hs };
             let err = if a.set_step(hs) {
                 let n = |tt: f64, v: &SVector<f64, N>| sys.rhs(tt, v) - a.apply(v);
-                // e^{tau A} v + tau phi_1(tau A) w = v + tau phi_1(tau A) (A v + w).
-                let half = |v: &SVector<f64, N>, w: &SVector<f64, N>| v + a.phi(1, true, &(a.apply(v) + w)) * (0.5 * hs);
+                // e^{tau A} v + tau phi_1(tau A) w = v + tau phi_1(tau A) (A v + w), given
+                // v and A v + w (A yn once per step).
+                let half = |v: &SVector<f64, N>, av_w: &SVector<f64, N>| v + a.phi(1, true, av_w) * (0.5 * hs);
                 let th = t + 0.5 * hs;
-                let sa = half(&yn, &fn0);
+                let ay = a.apply(&yn);
+                let ay_n0 = ay + fn0;
+                let sa = half(&yn, &ay_n0);
                 let na = n(th, &sa);
-                let sb = half(&yn, &na);
+                let sb = half(&yn, &(ay + na));
                 let nb = n(th, &sb);
-                let sc = half(&sa, &(nb * 2.0 - fn0));
+                let sc = half(&sa, &(a.apply(&sa) + (nb * 2.0 - fn0)));
                 let nc = n(t_end, &sc);
                 self.stats.rhs_evals += 3;
                 let p = |k: usize, v: &SVector<f64, N>| a.phi(k, false, v);
                 let nab = na + nb;
                 // y1 = y + h [phi1 (A y + n0) + phi2 (2 (na + nb) - 3 n0 - nc) + 4 phi3 (n0 - (na + nb) + nc)]
-                let y_new = yn + (p(1, &(a.apply(&yn) + fn0)) + p(2, &(nab * 2.0 - fn0 * 3.0 - nc)) + p(3, &((fn0 - nab + nc) * 4.0))) * hs;
+                let y_new = yn + (p(1, &ay_n0) + p(2, &(nab * 2.0 - fn0 * 3.0 - nc)) + p(3, &((fn0 - nab + nc) * 4.0))) * hs;
                 if first_non_finite(&y_new).is_some() {
                     f64::INFINITY
                 } else {
