@@ -31,22 +31,6 @@ def test_fmutool_check(request, archive):
     assert not [ln for ln in out.splitlines() if ln.lstrip().startswith(("ERROR", "CRITICAL"))], out
 
 
-@ARCHIVES
-def test_the_binary_loads_on_glibc_2_34(request, archive):
-    """The Linux binary asks no symbol version newer than glibc 2.34 (Debian 12, Ubuntu
-    22.04, RHEL 9 and later load it): the versions it needs are the GLIBC_2.x strings of
-    its dynamic string table."""
-    import re
-    import zipfile
-
-    with zipfile.ZipFile(request.getfixturevalue(archive)) as z:
-        name = next(n for n in z.namelist() if n.startswith("binaries/"))
-        data = z.read(name)
-    versions = {tuple(int(x) for x in m.group(1).split(b".")) for m in re.finditer(rb"GLIBC_(2\.[0-9]+)", data)}
-    assert versions, f"no glibc symbol versions found in {name}"
-    assert max(versions) <= (2, 34), sorted(versions)
-
-
 def test_model_description(model_description):
     md = model_description
     assert md.fmiVersion == "2.0"

@@ -1,11 +1,18 @@
-//! `cargo xtask fmu`: one reproducible `.fmu` per model description.
+//! `cargo xtask fmu`: one reproducible `.fmu` per model description, carrying every
+//! platform this host can build.
 //!
 //! All models live in the one library `libvehicle_fmu` (the GUID passed to
 //! `fmi2Instantiate` selects the model), so every FMU carries a copy of it under its own
 //! `modelIdentifier`. The archive holds exactly, in this order:
-//! `modelDescription.xml`, `binaries/<platform>/<modelIdentifier><ext>` and
-//! `documentation/index.html`, with fixed timestamps (1980-01-01 00:00) and permissions, so
-//! that the same sources give byte-identical FMUs.
+//! `modelDescription.xml`, `binaries/<platform>/<modelIdentifier><ext>` for each platform
+//! in [`PLATFORMS`] order, and `documentation/index.html`, with fixed timestamps
+//! (1980-01-01 00:00) and permissions, so that the same sources give byte-identical FMUs.
+//! `modelDescription.xml` is the file as written, whatever the platforms.
+//!
+//! Each platform gets one line: packed (how, and what its binary needs), or why not and
+//! the command that installs what is missing. `cargo xtask fmu --all-platforms` (release
+//! builds) runs `cargo xtask setup` first and fails unless every platform is packed, with
+//! linux64 against glibc 2.17.
 
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
@@ -14,15 +21,8 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, System, ZipWriter};
 
 use crate::models::{self, Model};
+use crate::platforms::{self, Build, Platform, Tools, GLIBC_BASELINE, PLATFORMS};
 use crate::{html, Result};
-
-/// FMI 2.0 platform folder, the library cargo builds and the extension inside the FMU.
-#[cfg(target_os = "linux")]
-const PLATFORM: (&str, &str, &str) = ("linux64", "libvehicle_fmu.so", ".so");
-#[cfg(target_os = "macos")]
-const PLATFORM: (&str, &str, &str) = ("darwin64", "libvehicle_fmu.dylib", ".dylib");
-#[cfg(target_os = "windows")]
-const PLATFORM: (&str, &str, &str) = ("win64", "vehicle_fmu.dll", ".dll");
 
 /// One file of an archive: path inside the zip, contents, Unix permissions.
 pub struct Entry<'a> {
@@ -49,15 +49,15 @@ pub fn archive(entries: &[Entry<'_>]) -> Result<Vec<u8>> {
     Ok(cursor.into_inner())
 }
 
-/// The `.fmu` of `model`, with `library` as its binary.
-pub fn fmu_bytes(model: &Model, library: &[u8]) -> Result<Vec<u8>> {
-    let (platform, _, ext) = PLATFORM;
+/// The `.fmu` of `model`, with one library per platform.
+pub fn fmu_bytes(model: &Model, libraries: &[(&Platform, Vec<u8>)]) -> Result<Vec<u8>> {
     let doc = html::document(model);
-    archive(&[
-        Entry { name: "modelDescription.xml".into(), data: &model.xml, mode: 0o644 },
-        Entry { name: format!("binaries/{platform}/{}{ext}", model.id()), data: library, mode: 0o755 },
-        Entry { name: "documentation/index.html".into(), data: doc.as_bytes(), mode: 0o644 },
-    ])
+    let mut entries = vec![Entry { name: "modelDescription.xml".into(), data: &model.xml, mode: 0o644 }];
+    for (p, library) in libraries {
+        entries.push(Entry { name: format!("binaries/{}/{}{}", p.folder, model.id(), p.ext), data: library, mode: 0o755 });
+    }
+    entries.push(Entry { name: "documentation/index.html".into(), data: doc.as_bytes(), mode: 0o644 });
+    archive(&entries)
 }
 
 /// Writes `data` to `path` through a temporary file, so no half-written FMU is ever seen.
@@ -68,9 +68,10 @@ fn write_atomically(path: &Path, data: &[u8]) -> Result<()> {
     Ok(())
 }
 
-/// Builds the library in release mode and writes `target/fmu/<modelIdentifier>.fmu` for
-/// every model description. Returns the paths written.
-pub fn build_all(root: &Path) -> Result<Vec<PathBuf>> {
+/// Builds the library of every platform this host can build (all of them, or an error,
+/// when `all_platforms`; `cargo xtask setup` installs what they need), checks each binary, and writes `target/fmu/<modelIdentifier>.fmu`
+/// for every model description. Returns the paths written.
+pub fn build_all(root: &Path, all_platforms: bool) -> Result<Vec<PathBuf>> {
     // FMI 2.0's platform folders (win32/64, linux32/64, darwin32/64) name x86 binaries
     // only, and this packs the 64-bit ones: a binary of another architecture there would
     // fail to load in every importer.
@@ -81,20 +82,71 @@ pub fn build_all(root: &Path) -> Result<Vec<PathBuf>> {
         )
         .into());
     }
-    crate::run(crate::cargo().current_dir(root).args(["build", "--release", "-p", "vehicle-fmu"]))?;
-    let target = crate::target_dir(root);
-    let lib_path = target.join("release").join(PLATFORM.1);
-    let library = std::fs::read(&lib_path).map_err(|e| format!("cannot read {}: {e}", lib_path.display()))?;
-    let out = target.join("fmu");
+    let tools = Tools::detect(root);
+    let mut libraries = Vec::new();
+    let mut lines = Vec::new();
+    let mut not_packed = Vec::new();
+    for p in &PLATFORMS {
+        match p.plan(&tools, all_platforms) {
+            Ok(how) => {
+                let (bytes, line) = build_and_check(root, p, &how)?;
+                lines.push(format!("{:<9}packed: {line}", p.folder));
+                libraries.push((p, bytes));
+            }
+            Err(m) => {
+                let line = format!("{:<9}not packed: {}; to pack it: {}", p.folder, m.what, m.install);
+                if Some(p.os) == tools.host {
+                    return Err(format!("the host's platform cannot be built: {line}").into());
+                }
+                not_packed.push(line.clone());
+                lines.push(line);
+            }
+        }
+    }
+    println!("\nplatforms:");
+    for line in &lines {
+        println!("  {line}");
+    }
+    if all_platforms && !not_packed.is_empty() {
+        return Err(format!("--all-platforms: not every platform could be packed:\n  {}", not_packed.join("\n  ")).into());
+    }
+    let out = crate::target_dir(root).join("fmu");
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let mut written = Vec::new();
     for model in models::load_all(root)? {
         let path = out.join(format!("{}.fmu", model.id()));
-        write_atomically(&path, &fmu_bytes(&model, &library)?)?;
+        write_atomically(&path, &fmu_bytes(&model, &libraries)?)?;
         println!("wrote {}", path.display());
         written.push(path);
     }
     Ok(written)
+}
+
+/// Builds `p`'s library, runs the static checks on it, and describes it in one line.
+fn build_and_check(root: &Path, p: &Platform, how: &Build) -> Result<(Vec<u8>, String)> {
+    let path = p.build(root, how)?;
+    let bytes = std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let zig = matches!(how, Build::Zig { .. });
+    let limit = (zig && p.folder == "linux64").then_some(GLIBC_BASELINE);
+    let facts = platforms::check(p, &bytes, limit)?;
+    let built = match how {
+        Build::Zig { suffix, .. } => format!("{}{suffix} with cargo-zigbuild", p.triple),
+        Build::Cargo => format!("{} with cargo", p.triple),
+        Build::Lld { .. } => format!("{} with cargo and rust-lld", p.triple),
+    };
+    let needs = match (facts.glibc, facts.macos) {
+        (Some((a, b)), _) if zig => format!("needs glibc {a}.{b} (baseline {}.{})", GLIBC_BASELINE.0, GLIBC_BASELINE.1),
+        (Some((a, b)), _) => format!(
+            "needs glibc {a}.{b}, the host's toolchain's; for glibc {}.{} run `cargo xtask setup`",
+            GLIBC_BASELINE.0, GLIBC_BASELINE.1
+        ),
+        (None, Some((a, b))) => format!("declares macOS {a}.{b} or later; checked, not run here"),
+        // Rust's std takes its random numbers from ProcessPrng, which Windows 10 introduced.
+        _ if p.folder == "win64" => "needs Windows 10 or later".into(),
+        _ => "no version requirement found".into(),
+    };
+    let line = format!("{built}; 44 fmi2 exports, links {} only; {needs}", facts.libraries.join(" "));
+    Ok((bytes, line))
 }
 
 #[cfg(test)]
@@ -103,18 +155,23 @@ mod tests {
     use std::io::Read;
 
     #[test]
-    fn fmus_are_reproducible_and_hold_exactly_three_files() {
+    fn fmus_are_reproducible_and_hold_the_description_every_platform_and_the_documentation() {
         let root = crate::project_root();
-        let library = b"\x7fELF not really a library";
+        let libraries: Vec<(&Platform, Vec<u8>)> =
+            PLATFORMS.iter().map(|p| (p, format!("not really a {} library", p.folder).into_bytes())).collect();
         for model in models::load_all(&root).unwrap() {
-            let a = fmu_bytes(&model, library).unwrap();
-            let b = fmu_bytes(&model, library).unwrap();
+            let a = fmu_bytes(&model, &libraries).unwrap();
+            let b = fmu_bytes(&model, &libraries).unwrap();
             assert_eq!(a, b, "{}: two archives of the same input differ", model.id());
 
             let mut zip = zip::ZipArchive::new(Cursor::new(a)).unwrap();
             let names: Vec<String> = zip.file_names().map(|n| n.unwrap().into_owned()).collect();
-            let so = format!("binaries/{}/{}{}", PLATFORM.0, model.id(), PLATFORM.2);
-            assert_eq!(names, ["modelDescription.xml", so.as_str(), "documentation/index.html"]);
+            let binaries: Vec<String> =
+                PLATFORMS.iter().map(|p| format!("binaries/{}/{}{}", p.folder, model.id(), p.ext)).collect();
+            let mut expected = vec!["modelDescription.xml".to_string()];
+            expected.extend(binaries.iter().cloned());
+            expected.push("documentation/index.html".into());
+            assert_eq!(names, expected);
             for i in 0..zip.len() {
                 let f = zip.by_index(i).unwrap();
                 assert_eq!(f.last_modified(), Some(DateTime::DEFAULT), "{:?}", f.name());
@@ -122,10 +179,18 @@ mod tests {
             let mut xml = Vec::new();
             zip.by_name("modelDescription.xml").unwrap().read_to_end(&mut xml).unwrap();
             assert_eq!(xml, model.xml, "modelDescription.xml must be the file byte for byte");
-            let mut lib = Vec::new();
-            zip.by_name(&so).unwrap().read_to_end(&mut lib).unwrap();
-            assert_eq!(lib, library);
-            assert_eq!(zip.by_name(&so).unwrap().unix_mode(), Some(0o100755));
+            for ((_, library), name) in libraries.iter().zip(&binaries) {
+                let mut lib = Vec::new();
+                zip.by_name(name).unwrap().read_to_end(&mut lib).unwrap();
+                assert_eq!(&lib, library, "{name}");
+                assert_eq!(zip.by_name(name).unwrap().unix_mode(), Some(0o100755));
+            }
+            // The description does not depend on which platforms are packed.
+            let host_only = fmu_bytes(&model, &libraries[..1]).unwrap();
+            let mut zip = zip::ZipArchive::new(Cursor::new(host_only)).unwrap();
+            let mut xml_host_only = Vec::new();
+            zip.by_name("modelDescription.xml").unwrap().read_to_end(&mut xml_host_only).unwrap();
+            assert_eq!(xml_host_only, xml);
         }
     }
 }

@@ -1,13 +1,18 @@
 //! Project tasks, run as `cargo xtask <task>` (the alias lives in `.cargo/config.toml`).
 //!
-//! - `cargo xtask fmu`: builds `libvehicle_fmu` in release mode and packs one FMU per
+//! - `cargo xtask fmu [--all-platforms]`: builds `libvehicle_fmu` in release mode for every
+//!   platform this host can build (`--all-platforms`: installs the cross toolchains first and
+//!   fails unless linux64, win64 and darwin64 are all packed), and packs one FMU per
 //!   `modelDescription/*.xml` into `target/fmu/<modelIdentifier>.fmu`.
+//! - `cargo xtask setup`: installs the cross toolchains and the tools of the tests.
 //! - `cargo xtask readme`: regenerates the variable tables between the
 //!   `<!-- BEGIN VARIABLES X -->` / `<!-- END VARIABLES X -->` markers of README.md.
-//! - `cargo xtask test [-- PYTEST_ARGS]`: `cargo check --workspace --all-targets` and `cargo test --workspace`, then the FMUs, then the
+//! - `cargo xtask test [-- PYTEST_ARGS]`: `cargo xtask setup`, `cargo check --workspace
+//!   --all-targets` and `cargo test --workspace`, then the FMUs of every platform, then the
 //!   Python tests in a venv at `target/venv`.
 //!
-//! Nothing but Rust and `python3` is needed.
+//! Nothing but Rust (through rustup) and `python3` is needed; Debian's packages are
+//! installed with apt-get when run as root.
 
 // The one reader and checker of the XML, shared with build.rs.
 #[path = "../../src/codegen/description.rs"]
@@ -17,7 +22,9 @@ mod fmu;
 mod html;
 mod models;
 mod pipeline;
+mod platforms;
 mod readme;
+mod setup;
 
 use std::ffi::OsString;
 use std::fmt;
@@ -28,9 +35,14 @@ const HELP: &str = "\
 usage: cargo xtask <task>
 
 tasks:
-  fmu                    build the FMUs into target/fmu/
+  fmu [--all-platforms]  build the FMUs into target/fmu/ with every platform this host can build
+                         (--all-platforms: install the cross toolchains first, fail unless
+                         linux64, win64 and darwin64 are all packed; for releases)
+  setup                  install the cross toolchains and the tests' tools (rustup targets,
+                         apt-get packages when root, zig into target/cross-venv)
   readme [--check]       regenerate the variable tables in README.md (--check: only compare)
-  test [-- PYTEST_ARGS]  run every test: cargo check --all-targets, cargo test --workspace, the FMUs, then pytest
+  test [-- PYTEST_ARGS]  run every test: setup, cargo check --all-targets, cargo test --workspace,
+                         the FMUs of every platform, then pytest
 ";
 
 /// A failure of a task: the message to print and the exit code to leave with.
@@ -121,7 +133,12 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let root = project_root();
     let result = match args.first().map(String::as_str) {
-        Some("fmu") if args.len() == 1 => fmu::build_all(&root).map(|_| ()),
+        Some("fmu") => match &args[1..] {
+            [] => fmu::build_all(&root, false).map(|_| ()),
+            [flag] if flag == "--all-platforms" => setup::setup(&root).and_then(|()| fmu::build_all(&root, true)).map(|_| ()),
+            _ => Err(Error::from(format!("unexpected arguments for fmu: {:?}\n\n{HELP}", &args[1..]))),
+        },
+        Some("setup") if args.len() == 1 => setup::setup(&root),
         Some("readme") => match &args[1..] {
             [] => readme::write(&root),
             [flag] if flag == "--check" => readme::check(&root),
