@@ -65,7 +65,8 @@ def elf_facts(data):
     b = parse(data)
     assert isinstance(b, lief.ELF.Binary), type(b)
     assert b.header.machine_type == lief.ELF.ARCH.X86_64 and b.header.identity_class == lief.ELF.Header.CLASS.ELF64
-    exports = sorted(s.name for s in b.exported_symbols)
+    # The dynamic symbol table is what a loader sees (.symtab, if any, is only for debuggers).
+    exports = sorted(s.name for s in b.dynamic_symbols if s.exported)
     versions = {tuple(int(x) for x in a.name[len("GLIBC_"):].split(".")[:2])
                 for r in b.symbols_version_requirement for a in r.get_auxiliary_symbols()
                 if a.name.startswith("GLIBC_")}
@@ -158,7 +159,7 @@ def test_the_checks_refuse_a_binary_that_breaks_them():
         src = Path(d) / "x.c"
         src.write_text("int fmi2GetVersion(void) { return 0; }\nint extra(void) { return 1; }\n")
         lib = Path(d) / "x.so"
-        subprocess.run([gcc, "-shared", "-fPIC", "-o", str(lib), str(src), "-lgcc_s"], check=True)
+        subprocess.run([gcc, "-shared", "-fPIC", "-o", str(lib), str(src), "-Wl,--no-as-needed", "-lgcc_s"], check=True)
         exports, libraries, versions = elf_facts(lib.read_bytes())
     assert "extra" in exports and exports != FMI2_FUNCTIONS
     assert "libgcc_s.so.1" in libraries and not set(libraries) <= LINUX_SYSTEM
