@@ -306,7 +306,7 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
             if err <= 1.0 {
                 self.stats.steps += 1;
                 // Safety 0.9, exponent 1/3 (second-order estimate), factor limits [1/5, 6].
-                let fac = (err.cbrt() / 0.9).clamp(1.0 / 6.0, 5.0);
+                let fac = (libm::cbrt(err) / 0.9).clamp(1.0 / 6.0, 5.0);
                 // A call's last step proposes no smaller step than the proposal it was
                 // divided from: its size may be the interval's, not the estimate's (a tiny
                 // call must not shrink the next), and in one-step calls only a rejection
@@ -327,7 +327,7 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
                 self.stats.rhs_evals += 1;
             } else {
                 self.stats.rejected += 1;
-                let fac = if err.is_finite() { (err.cbrt() / 0.9).clamp(1.0, 5.0) } else { 4.0 };
+                let fac = if err.is_finite() { (libm::cbrt(err) / 0.9).clamp(1.0, 5.0) } else { 4.0 };
                 h = hs / fac;
                 hs = 0.0;
                 // A taken at an earlier point may have missed a change of the stiff

@@ -200,7 +200,7 @@ fn phis_taylor<const K: usize>(z: &Mat<K>) -> Option<Phis<K>> {
 /// `phi_k = z phi_{k+1} + 1/k!`.
 fn scalar_phis(z: f64) -> [f64; 4] {
     if z.abs() >= 1.0 {
-        let e = z.exp();
+        let e = libm::exp(z);
         let p1 = (e - 1.0) / z;
         let p2 = (p1 - 1.0) / z;
         [e, p1, p2, (p2 - 0.5) / z]

@@ -331,7 +331,7 @@ impl<const N: usize> Rodas4<N> {
                 yn = y_new;
                 jac = None;
                 // Step-size proposal, Hairer's safety 0.9 and factor limits [0.2, 6].
-                let fac = (err.powf(0.25) / 0.9).clamp(1.0 / 6.0, 5.0);
+                let fac = (libm::pow(err, 0.25) / 0.9).clamp(1.0 / 6.0, 5.0);
                 // Keep the proposal of the last full-size step when the final step was
                 // only the remainder of the interval.
                 let mut h_next = (h_step / fac).min(self.h_max);
@@ -352,7 +352,7 @@ impl<const N: usize> Rodas4<N> {
             } else {
                 self.stats.rejected += 1;
                 reject_streak += 1;
-                let fac = if err.is_finite() { (err.powf(0.25) / 0.9).clamp(1.0, 5.0) } else { 4.0 };
+                let fac = if err.is_finite() { (libm::pow(err, 0.25) / 0.9).clamp(1.0, 5.0) } else { 4.0 };
                 h = h_step / fac;
                 if reject_streak > 50 {
                     return Err(Failure::StepTooSmall { t, h });

@@ -8,7 +8,7 @@ use num_dual::DualSVec64;
 use super::ode::{OdeFmu, OdeModel};
 use super::ModelInfo;
 use crate::integrator::OdeSystem;
-use crate::physics::scalar::{hypot, Real};
+use crate::physics::scalar::{atan2, hypot, Real};
 use crate::physics::single_track::{self as st, s, Inputs, Params, N, NU};
 use crate::physics::tire::MagicFormula;
 
@@ -124,7 +124,7 @@ impl OdeModel<N, NU> for SingleTrack {
         let Some(out) = out else { return dx };
         let (v_x, v_y) = (x[s::VX], x[s::VY]);
         out(idx::V, hypot(v_x, v_y));
-        out(idx::BETA, if v_x.re() == 0.0 && v_y.re() == 0.0 { T::from(0.0) } else { v_y.atan2(v_x) });
+        out(idx::BETA, if v_x.re() == 0.0 && v_y.re() == 0.0 { T::from(0.0) } else { atan2(v_y, v_x) });
         out(idx::A_X, d.a_x);
         out(idx::A_Y, d.a_y);
         out(idx::ALPHA_F, d.alpha_f);

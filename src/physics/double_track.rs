@@ -485,8 +485,8 @@ pub fn chassis_accelerations<T: Real>(
     q: T,
     f: &FrameForces<T>,
 ) -> Option<[T; 5]> {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
+    let (sf, cf) = sin_cos(phi);
+    let (st, ct) = sin_cos(theta);
     let h = pr.h;
     let z = c::<T>(0.0);
     let one = c::<T>(1.0);

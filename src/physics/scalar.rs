@@ -61,6 +61,54 @@ pub fn atan<T: Real>(x: T) -> T {
     }
 }
 
+/// `tan(x)` by the libm crate's kernel, with exact first derivatives.
+///
+/// Every transcendental function of the model goes through the libm crate, never the
+/// platform's C library: glibc, msvcrt and macOS's libm round differently in the last bit,
+/// and the binaries of all platforms are to give bit-identical results
+/// (`tests/test_wine.py` compares win64 with linux64).
+#[inline]
+pub fn tan<T: Real>(x: T) -> T {
+    match T::NDERIV {
+        0 => T::from(libm::tan(x.re())),
+        1 => {
+            let t = libm::tan(x.re());
+            chain(x, t, || 1.0 + t * t)
+        }
+        _ => x.tan(),
+    }
+}
+
+/// `cos(x)` by the libm crate's kernel, with exact first derivatives.
+#[inline]
+pub fn cos<T: Real>(x: T) -> T {
+    if T::NDERIV > 1 {
+        return x.cos();
+    }
+    sin_cos(x).1
+}
+
+/// `atan2(y, x)` by the libm crate's kernel, with exact first derivatives away from the
+/// origin (the callers handle `x = y = 0`).
+///
+/// ```text
+/// d atan2(y, x) = (x dy - y dx) / (x^2 + y^2)
+/// ```
+#[inline]
+pub fn atan2<T: Real>(y: T, x: T) -> T {
+    if T::NDERIV > 1 {
+        return y.atan2(x);
+    }
+    let (y0, x0) = (y.re(), x.re());
+    let v = libm::atan2(y0, x0);
+    if T::NDERIV == 0 {
+        return T::from(v);
+    }
+    let r2 = x0 * x0 + y0 * y0;
+    // (y - y0) and (x - x0) have zero real part: the value is exactly v.
+    c::<T>(v) + (y - y0) * (x0 / r2) - (x - x0) * (y0 / r2)
+}
+
 /// Threshold below which the series of [`sinc`] and [`atanc`] are used. At `|x| < 1e-3`
 /// the first omitted series term is below `x^6/5040 < 2e-22`, far under f64 resolution of
 /// the leading 1, and the derivative's omitted term below `6x^5/5040 < 1.2e-18`.
@@ -148,14 +196,28 @@ mod tests {
         let close = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(1e-300);
         for &x in &[-2.9, -1.0, -1e-3, 0.0, 2e-7, 0.4, std::f64::consts::FRAC_PI_4, 1.7, 2.8, 9.5] {
             let d = Dual64::new(x, 1.0);
-            for (ours, theirs) in [(sin(d), d.sin()), (atan(d), d.atan()), (sin_cos(d).0, d.sin_cos().0), (sin_cos(d).1, d.sin_cos().1)] {
+            // tan's derivative 1 + tan^2 is large near pi/2 (x = 1.7): relative closeness holds.
+            let y = Dual64::new(0.3 - x, -0.7);
+            for (ours, theirs) in [
+                (sin(d), d.sin()),
+                (atan(d), d.atan()),
+                (sin_cos(d).0, d.sin_cos().0),
+                (sin_cos(d).1, d.sin_cos().1),
+                (cos(d), d.cos()),
+                (tan(d), d.tan()),
+            ] {
                 assert!(close(ours.re, theirs.re) && close(ours.eps, theirs.eps), "x = {x}: {ours:?} vs {theirs:?}");
             }
+            // atan2 against the closed form (num-dual's gives NaN at x = 0).
+            let ours = atan2(y, d);
+            let exact = (x * y.eps - y.re * d.eps) / (x * x + y.re * y.re);
+            assert!(close(ours.re, y.re.atan2(x)) && close(ours.eps, exact), "x = {x}: atan2 {ours:?}, exact eps {exact}");
             let v = DualSVec64::<2>::new(x, Derivative::some(nalgebra::SVector::from([2.0, -0.5])));
             let (ours, theirs) = (atan(v), v.atan());
             let (a, b) = (ours.eps.0.unwrap(), theirs.eps.0.unwrap());
             assert!(close(ours.re, theirs.re) && close(a[0], b[0]) && close(a[1], b[1]), "x = {x}: {ours:?} vs {theirs:?}");
             assert!(close(sin(x), x.sin()) && close(atan(x), x.atan()));
+            assert!(close(tan(x), x.tan()) && close(cos(x), x.cos()) && close(atan2(0.3 - x, x), (0.3 - x).atan2(x)));
         }
         // atan at an infinite argument: pi/2 with a zero derivative, as the dual type's.
         let inf = atan(Dual64::new(f64::INFINITY, 1.0));

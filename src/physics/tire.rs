@@ -2,7 +2,7 @@
 
 use num_dual::Dual64;
 
-use super::scalar::{atanc, c, chain, sin_sinc, sinc, Real};
+use super::scalar::{atan, atanc, c, chain, cos, sin_sinc, sinc, tan, Real};
 
 /// Coefficients of the simplified Magic Formula for one direction of one tire.
 ///
@@ -256,9 +256,9 @@ impl Hsri {
     /// Pure lateral slip: `(F_y, F_y / a)` at `l = 0`, with `tan(a)/a = sinc(a)/cos(a)`.
     #[inline]
     pub fn pure_y<T: Real>(&self, alpha: T, mu_fz: T) -> (T, T) {
-        let t = alpha.tan();
+        let t = tan(alpha);
         let (_, k) = self.factors(c(0.0), t, mu_fz);
-        let f_over = k * self.c_alpha * sinc(alpha) / alpha.cos();
+        let f_over = k * self.c_alpha * sinc(alpha) / cos(alpha);
         (f_over * alpha, f_over)
     }
 }
@@ -304,10 +304,10 @@ impl Weighting {
         let one = c::<T>(1.0);
         let bx2l = lambda * self.r_bx2;
         let b_a = (one + bx2l * bx2l).sqrt().recip() * self.r_bx1;
-        let g_a = ((b_a * alpha).atan() * self.r_cx1).cos();
+        let g_a = cos(atan(b_a * alpha) * self.r_cx1);
         let by2a = (alpha - self.r_by3) * self.r_by2;
         let b_l = (one + by2a * by2a).sqrt().recip() * self.r_by1;
-        let g_l = ((b_l * lambda).atan() * self.r_cy1).cos();
+        let g_l = cos(atan(b_l * lambda) * self.r_cy1);
         (g_a, g_l)
     }
 }
@@ -371,7 +371,7 @@ pub fn combined_forces<T: Real>(
 ) -> (T, T) {
     match method {
         CombinedSlip::None => match model {
-            TireModel::Hsri => axle.hsri.forces(lambda, alpha.tan(), mu_fz),
+            TireModel::Hsri => axle.hsri.forces(lambda, tan(alpha), mu_fz),
             TireModel::MagicFormula => (pure(model, axle, false, lambda, mu_fz).0, pure(model, axle, true, alpha, mu_fz).0),
         },
         CombinedSlip::FrictionEllipse => {
