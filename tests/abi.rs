@@ -309,6 +309,34 @@ fn functions_of_the_other_interface_and_cancel_step_are_refused_with_a_message()
 }
 
 #[test]
+fn a_terminated_model_exchange_instance_refuses_every_co_simulation_function() {
+    // terminated is a state of both state machines: the table's interface column, not the
+    // state, refuses the co-simulation status queries here (they answered fmi2OK).
+    let host = Host::new();
+    let c = me_ready(&host, &[]);
+    assert_eq!(unsafe { fmi2Terminate(c) }, 0);
+    let (mut t, mut b, mut st) = (f64::NAN, 7, 7);
+    assert_eq!(unsafe { fmi2GetRealStatus(c, 2, &mut t) }, 3);
+    assert!(host.last().contains("fmi2GetRealStatus") && host.last().contains("co-simulation function"), "{}", host.last());
+    assert_eq!(unsafe { fmi2GetBooleanStatus(c, 3, &mut b) }, 3);
+    assert_eq!(unsafe { fmi2GetStatus(c, 0, &mut st) }, 3);
+    let mut d = f64::NAN;
+    let (vr, order) = (vr::R, 1);
+    assert_eq!(unsafe { fmi2GetRealOutputDerivatives(c, &vr, 1, &order, &mut d) }, 3);
+    assert!(t.is_nan() && b == 7 && st == 7 && d.is_nan(), "nothing written on a refusal");
+    // And the other way round: model-exchange functions on a terminated co-simulation instance.
+    let cs = ready(&host);
+    assert_eq!(unsafe { fmi2Terminate(cs) }, 0);
+    let mut x = [f64::NAN; 8];
+    assert_eq!(unsafe { fmi2GetContinuousStates(cs, x.as_mut_ptr(), 8) }, 3);
+    assert_eq!(unsafe { fmi2GetDerivatives(cs, x.as_mut_ptr(), 8) }, 3);
+    assert!(host.last().contains("model-exchange function"), "{}", host.last());
+    assert!(x.iter().all(|v| v.is_nan()));
+    unsafe { fmi2FreeInstance(c) };
+    unsafe { fmi2FreeInstance(cs) };
+}
+
+#[test]
 fn reset_returns_to_the_instantiated_state_with_start_values() {
     // A fresh run, and the same run after another run with other inputs, parameters,
     // tolerance, logging and an input derivative, then fmi2Reset: bit-identical.

@@ -1,5 +1,8 @@
 //! The legal call sequence of FMI 2.0 (sections 3.2.3 and 4.2.4) as a table: for each
-//! function, the mask of instance states in which it may be called.
+//! function, the mask of instance states in which it may be called, and the interfaces
+//! (model exchange, co-simulation) it belongs to. The state `terminated` is shared by both
+//! state machines, so the state alone does not tell a co-simulation status query from a
+//! legal call.
 
 /// The state of an instance in the FMI 2.0 state machines (ME and CS together).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,10 +68,15 @@ const ANY: u16 = START_AND_END
     | FATAL;
 const ANY_BUT_FATAL_AND_START: u16 = ANY & !FATAL & !START_AND_END;
 const FREE: u16 = INSTANTIATED | INIT | EVENT | CONT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+/// Interfaces: a bit per `FmuType`.
+pub const ME: u8 = 1;
+pub const CS: u8 = 2;
+const BOTH: u8 = ME | CS;
+
 const GET: u16 = INIT | EVENT | CONT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
 
 macro_rules! functions {
-    ($($variant:ident = $name:literal, $mask:expr;)*) => {
+    ($($variant:ident = $name:literal, $mask:expr, $interfaces:expr;)*) => {
         /// Every function of `fmi2Functions.h`.
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
         pub enum Func { $($variant),* }
@@ -82,6 +90,10 @@ macro_rules! functions {
             pub fn allowed(self) -> u16 {
                 match self { $(Func::$variant => $mask),* }
             }
+            /// The interfaces the function belongs to ([`ME`], [`CS`] or both).
+            pub fn interfaces(self) -> u8 {
+                match self { $(Func::$variant => $interfaces),* }
+            }
             /// All functions, for the tests.
             pub const ALL: &'static [Func] = &[$(Func::$variant),*];
         }
@@ -89,53 +101,62 @@ macro_rules! functions {
 }
 
 functions! {
-    GetTypesPlatform = "fmi2GetTypesPlatform", ANY;
-    GetVersion = "fmi2GetVersion", ANY;
-    SetDebugLogging = "fmi2SetDebugLogging", ANY_BUT_FATAL_AND_START;
-    Instantiate = "fmi2Instantiate", START_AND_END;
-    FreeInstance = "fmi2FreeInstance", FREE;
-    SetupExperiment = "fmi2SetupExperiment", INSTANTIATED;
-    EnterInitializationMode = "fmi2EnterInitializationMode", INSTANTIATED;
-    ExitInitializationMode = "fmi2ExitInitializationMode", INIT;
-    Terminate = "fmi2Terminate", EVENT | CONT | STEP_COMPLETE | STEP_FAILED;
-    Reset = "fmi2Reset", FREE;
-    GetReal = "fmi2GetReal", GET;
-    GetInteger = "fmi2GetInteger", GET;
-    GetBoolean = "fmi2GetBoolean", GET;
-    GetString = "fmi2GetString", GET;
-    SetReal = "fmi2SetReal", INSTANTIATED | INIT | EVENT | CONT | STEP_COMPLETE;
-    SetInteger = "fmi2SetInteger", INSTANTIATED | INIT | EVENT | STEP_COMPLETE;
-    SetBoolean = "fmi2SetBoolean", INSTANTIATED | INIT | EVENT | STEP_COMPLETE;
-    SetString = "fmi2SetString", INSTANTIATED | INIT | EVENT | STEP_COMPLETE;
-    GetFmuState = "fmi2GetFMUstate", FREE;
-    SetFmuState = "fmi2SetFMUstate", FREE;
-    FreeFmuState = "fmi2FreeFMUstate", FREE;
-    SerializedFmuStateSize = "fmi2SerializedFMUstateSize", FREE;
-    SerializeFmuState = "fmi2SerializeFMUstate", FREE;
-    DeSerializeFmuState = "fmi2DeSerializeFMUstate", FREE;
-    GetDirectionalDerivative = "fmi2GetDirectionalDerivative", GET;
-    EnterEventMode = "fmi2EnterEventMode", EVENT | CONT;
-    NewDiscreteStates = "fmi2NewDiscreteStates", EVENT;
-    EnterContinuousTimeMode = "fmi2EnterContinuousTimeMode", EVENT;
-    CompletedIntegratorStep = "fmi2CompletedIntegratorStep", CONT;
-    SetTime = "fmi2SetTime", EVENT | CONT;
-    SetContinuousStates = "fmi2SetContinuousStates", CONT;
-    GetDerivatives = "fmi2GetDerivatives", EVENT | CONT | TERMINATED | ERROR;
-    GetEventIndicators = "fmi2GetEventIndicators", INIT | EVENT | CONT | TERMINATED | ERROR;
-    GetContinuousStates = "fmi2GetContinuousStates", INIT | EVENT | CONT | TERMINATED | ERROR;
-    GetNominalsOfContinuousStates = "fmi2GetNominalsOfContinuousStates", INSTANTIATED | EVENT | CONT | TERMINATED | ERROR;
-    SetRealInputDerivatives = "fmi2SetRealInputDerivatives", INSTANTIATED | INIT | STEP_COMPLETE;
-    GetRealOutputDerivatives = "fmi2GetRealOutputDerivatives", STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
-    DoStep = "fmi2DoStep", STEP_COMPLETE;
-    CancelStep = "fmi2CancelStep", STEP_IN_PROGRESS;
-    GetStatus = "fmi2GetStatus", STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED;
-    GetRealStatus = "fmi2GetRealStatus", STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED;
-    GetIntegerStatus = "fmi2GetIntegerStatus", STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED;
-    GetBooleanStatus = "fmi2GetBooleanStatus", STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED;
-    GetStringStatus = "fmi2GetStringStatus", STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED;
+    GetTypesPlatform = "fmi2GetTypesPlatform", ANY, BOTH;
+    GetVersion = "fmi2GetVersion", ANY, BOTH;
+    SetDebugLogging = "fmi2SetDebugLogging", ANY_BUT_FATAL_AND_START, BOTH;
+    Instantiate = "fmi2Instantiate", START_AND_END, BOTH;
+    FreeInstance = "fmi2FreeInstance", FREE, BOTH;
+    SetupExperiment = "fmi2SetupExperiment", INSTANTIATED, BOTH;
+    EnterInitializationMode = "fmi2EnterInitializationMode", INSTANTIATED, BOTH;
+    ExitInitializationMode = "fmi2ExitInitializationMode", INIT, BOTH;
+    Terminate = "fmi2Terminate", EVENT | CONT | STEP_COMPLETE | STEP_FAILED, BOTH;
+    Reset = "fmi2Reset", FREE, BOTH;
+    GetReal = "fmi2GetReal", GET, BOTH;
+    GetInteger = "fmi2GetInteger", GET, BOTH;
+    GetBoolean = "fmi2GetBoolean", GET, BOTH;
+    GetString = "fmi2GetString", GET, BOTH;
+    SetReal = "fmi2SetReal", INSTANTIATED | INIT | EVENT | CONT | STEP_COMPLETE, BOTH;
+    SetInteger = "fmi2SetInteger", INSTANTIATED | INIT | EVENT | STEP_COMPLETE, BOTH;
+    SetBoolean = "fmi2SetBoolean", INSTANTIATED | INIT | EVENT | STEP_COMPLETE, BOTH;
+    SetString = "fmi2SetString", INSTANTIATED | INIT | EVENT | STEP_COMPLETE, BOTH;
+    GetFmuState = "fmi2GetFMUstate", FREE, BOTH;
+    SetFmuState = "fmi2SetFMUstate", FREE, BOTH;
+    FreeFmuState = "fmi2FreeFMUstate", FREE, BOTH;
+    SerializedFmuStateSize = "fmi2SerializedFMUstateSize", FREE, BOTH;
+    SerializeFmuState = "fmi2SerializeFMUstate", FREE, BOTH;
+    DeSerializeFmuState = "fmi2DeSerializeFMUstate", FREE, BOTH;
+    GetDirectionalDerivative = "fmi2GetDirectionalDerivative", GET, BOTH;
+    EnterEventMode = "fmi2EnterEventMode", EVENT | CONT, ME;
+    NewDiscreteStates = "fmi2NewDiscreteStates", EVENT, ME;
+    EnterContinuousTimeMode = "fmi2EnterContinuousTimeMode", EVENT, ME;
+    CompletedIntegratorStep = "fmi2CompletedIntegratorStep", CONT, ME;
+    SetTime = "fmi2SetTime", EVENT | CONT, ME;
+    SetContinuousStates = "fmi2SetContinuousStates", CONT, ME;
+    GetDerivatives = "fmi2GetDerivatives", EVENT | CONT | TERMINATED | ERROR, ME;
+    GetEventIndicators = "fmi2GetEventIndicators", INIT | EVENT | CONT | TERMINATED | ERROR, ME;
+    GetContinuousStates = "fmi2GetContinuousStates", INIT | EVENT | CONT | TERMINATED | ERROR, ME;
+    GetNominalsOfContinuousStates = "fmi2GetNominalsOfContinuousStates", INSTANTIATED | EVENT | CONT | TERMINATED | ERROR, ME;
+    SetRealInputDerivatives = "fmi2SetRealInputDerivatives", INSTANTIATED | INIT | STEP_COMPLETE, CS;
+    GetRealOutputDerivatives = "fmi2GetRealOutputDerivatives", STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR, CS;
+    DoStep = "fmi2DoStep", STEP_COMPLETE, CS;
+    CancelStep = "fmi2CancelStep", STEP_IN_PROGRESS, CS;
+    GetStatus = "fmi2GetStatus", STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED, CS;
+    GetRealStatus = "fmi2GetRealStatus", STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED, CS;
+    GetIntegerStatus = "fmi2GetIntegerStatus", STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED, CS;
+    GetBooleanStatus = "fmi2GetBooleanStatus", STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED, CS;
+    GetStringStatus = "fmi2GetStringStatus", STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | TERMINATED, CS;
 }
 
 impl Func {
+    /// Whether the function belongs to the interface an instance of type `t` serves.
+    pub fn belongs_to(self, t: super::types::FmuType) -> bool {
+        let bit = match t {
+            super::types::FmuType::ModelExchange => ME,
+            super::types::FmuType::CoSimulation => CS,
+        };
+        self.interfaces() & bit != 0
+    }
+
     /// Whether the call is legal in `state`.
     pub fn allowed_in(self, state: State) -> bool {
         self.allowed() & state as u16 != 0
@@ -187,6 +208,21 @@ mod tests {
         ];
         for (s, f) in illegal {
             assert!(!f.allowed_in(s), "{} in {}", f.name(), s.name());
+        }
+    }
+
+    #[test]
+    fn each_interface_has_its_own_functions() {
+        use super::super::types::FmuType::*;
+        use Func::*;
+        for f in [DoStep, CancelStep, GetStatus, GetRealStatus, GetIntegerStatus, GetBooleanStatus, GetStringStatus, SetRealInputDerivatives, GetRealOutputDerivatives] {
+            assert!(f.belongs_to(CoSimulation) && !f.belongs_to(ModelExchange), "{}", f.name());
+        }
+        for f in [SetTime, SetContinuousStates, GetDerivatives, GetContinuousStates, EnterEventMode, CompletedIntegratorStep] {
+            assert!(f.belongs_to(ModelExchange) && !f.belongs_to(CoSimulation), "{}", f.name());
+        }
+        for f in [GetReal, SetReal, Terminate, GetFmuState, GetDirectionalDerivative, FreeInstance] {
+            assert!(f.belongs_to(ModelExchange) && f.belongs_to(CoSimulation), "{}", f.name());
         }
     }
 

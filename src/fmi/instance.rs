@@ -166,6 +166,17 @@ impl Instance {
         if self.log_enabled_for("logCalls") {
             self.log(Status::Ok, "logCalls", &format!("{} (state {})", f.name(), self.state.name()));
         }
+        if !f.belongs_to(self.fmu_type) {
+            let other = match self.fmu_type {
+                FmuType::ModelExchange => "co-simulation",
+                FmuType::CoSimulation => "model-exchange",
+            };
+            return self.error(&format!(
+                "{}: a {other} function, but this instance was instantiated for {:?}",
+                f.name(),
+                self.fmu_type
+            ));
+        }
         if f.allowed_in(self.state) {
             Ok(())
         } else {
@@ -524,18 +535,6 @@ impl Instance {
 
     // ----- model exchange ------------------------------------------------------------
 
-    fn require(&self, f: Func, t: FmuType) -> FmiResult {
-        if self.fmu_type == t {
-            Ok(())
-        } else {
-            self.error(&format!(
-                "{} is a {t:?} function, but this instance was instantiated for {:?}",
-                f.name(),
-                self.fmu_type
-            ))
-        }
-    }
-
     fn check_nx(&self, f: Func, n: usize) -> FmiResult {
         let nx = self.model.state_indices().len();
         if n == nx {
@@ -546,7 +545,6 @@ impl Instance {
     }
 
     pub fn set_time(&mut self, t: f64) -> FmiResult {
-        self.require(Func::SetTime, FmuType::ModelExchange)?;
         if !t.is_finite() {
             return self.error(&format!("fmi2SetTime: time = {t} is not finite"));
         }
@@ -557,7 +555,6 @@ impl Instance {
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> FmiResult {
         let f = Func::SetContinuousStates;
-        self.require(f, FmuType::ModelExchange)?;
         self.check_nx(f, x.len())?;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             let name = self.info.variables[self.model.state_indices()[i]].name;
@@ -573,7 +570,6 @@ impl Instance {
 
     pub fn get_continuous_states(&mut self, out: &mut [f64]) -> FmiResult {
         let f = Func::GetContinuousStates;
-        self.require(f, FmuType::ModelExchange)?;
         self.check_nx(f, out.len())?;
         self.refresh_state()?;
         self.model.states(out);
@@ -582,7 +578,6 @@ impl Instance {
 
     pub fn get_derivatives(&mut self, out: &mut [f64]) -> FmiResult {
         let f = Func::GetDerivatives;
-        self.require(f, FmuType::ModelExchange)?;
         self.check_nx(f, out.len())?;
         self.refresh_state()?;
         // Into a stack buffer first (no allocation per evaluation, checked by
@@ -600,7 +595,6 @@ impl Instance {
 
     pub fn get_nominals(&self, out: &mut [f64]) -> FmiResult {
         let f = Func::GetNominalsOfContinuousStates;
-        self.require(f, FmuType::ModelExchange)?;
         self.check_nx(f, out.len())?;
         out.copy_from_slice(self.model.nominals());
         Ok(())
@@ -608,7 +602,6 @@ impl Instance {
 
     pub fn get_event_indicators(&self, n: usize) -> FmiResult {
         let f = Func::GetEventIndicators;
-        self.require(f, FmuType::ModelExchange)?;
         if n != 0 {
             return self.error(&format!("{}: ni = {n}, but {} has no event indicators", f.name(), self.info.model_identifier));
         }
@@ -616,14 +609,12 @@ impl Instance {
     }
 
     pub fn enter_event_mode(&mut self) -> FmiResult {
-        self.require(Func::EnterEventMode, FmuType::ModelExchange)?;
         self.state = State::EventMode;
         Ok(())
     }
 
     /// The model has no events: nothing is ever pending.
     pub fn new_discrete_states(&mut self, info: &mut Fmi2EventInfo) -> FmiResult {
-        self.require(Func::NewDiscreteStates, FmuType::ModelExchange)?;
         *info = Fmi2EventInfo {
             new_discrete_states_needed: FMI2_FALSE,
             terminate_simulation: FMI2_FALSE,
@@ -636,14 +627,12 @@ impl Instance {
     }
 
     pub fn enter_continuous_time_mode(&mut self) -> FmiResult {
-        self.require(Func::EnterContinuousTimeMode, FmuType::ModelExchange)?;
         self.state = State::ContinuousTimeMode;
         Ok(())
     }
 
     /// `(enterEventMode, terminateSimulation)`: never, without events.
     pub fn completed_integrator_step(&mut self) -> FmiResult<(bool, bool)> {
-        self.require(Func::CompletedIntegratorStep, FmuType::ModelExchange)?;
         Ok((false, false))
     }
 
@@ -818,7 +807,6 @@ impl Instance {
     /// the inputs interpolate linearly.
     pub fn set_real_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], vals: &[f64]) -> FmiResult {
         let f = Func::SetRealInputDerivatives;
-        self.require(f, FmuType::CoSimulation)?;
         for ((&vr, &order), &val) in vrs.iter().zip(orders).zip(vals) {
             let i = self.lookup(f, BaseType::Real, vr)?;
             if !self.model.input_indices().contains(&i) {
@@ -858,7 +846,6 @@ impl Instance {
     /// dy/du du/dt with the input derivatives in force.
     pub fn get_real_output_derivatives(&mut self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> FmiResult {
         let f = Func::GetRealOutputDerivatives;
-        self.require(f, FmuType::CoSimulation)?;
         let mut idx = Vec::with_capacity(vrs.len());
         for (&vr, &order) in vrs.iter().zip(orders) {
             let i = self.lookup(f, BaseType::Real, vr)?;
