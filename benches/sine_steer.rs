@@ -58,7 +58,7 @@ fn fmu_run(cb: &Fmi2CallbackFunctions, guid: &CString, steer_vrs: &[u32], r_vr: 
         }
     }
     // SAFETY: the component is this library's `Instance`, alive until freed below.
-    let stats = unsafe { &*(c as *const Instance) }.stats();
+    let stats = unsafe { with_instance(c, Instance::stats) }.expect("a live instance");
     unsafe { fmi2FreeInstance(c) };
     (r, stats)
 }

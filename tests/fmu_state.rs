@@ -169,8 +169,9 @@ fn bad_blobs_are_refused_with_a_message_and_the_instance_stays_usable() {
     let (st, _) = deserialize(me, &good);
     assert_eq!(st, 3);
     assert!(host.last().contains("CoSimulation"), "{}", host.last());
+    // Nor does another instance's state handle: states belong to their instance.
     assert_eq!(unsafe { fmi2SetFMUstate(me, s) }, 3);
-    assert!(host.last().contains("CoSimulation"), "{}", host.last());
+    assert!(host.last().contains("not an open FMU state of this instance"), "{}", host.last());
     // A too-small buffer for fmi2SerializeFMUstate.
     let mut small = vec![0u8; 10];
     assert_eq!(unsafe { fmi2SerializeFMUstate(c, s, small.as_mut_ptr() as *mut Fmi2Byte, 10) }, 3);

@@ -22,7 +22,7 @@ fn sine_steer(tolerance: Option<f64>) -> Stats {
         assert_eq!(unsafe { fmi2DoStep(c, t, 0.01, 1) }, 0, "{}", host.last());
     }
     // SAFETY: the component is this library's `Instance`, alive until freed below.
-    let s = unsafe { &*(c as *const Instance) }.stats();
+    let s = unsafe { with_instance(c, Instance::stats) }.expect("a live instance");
     unsafe { fmi2FreeInstance(c) };
     s
 }

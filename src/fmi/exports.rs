@@ -8,19 +8,30 @@ use std::ffi::{c_char, c_int, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::calls::{Func, State};
-use super::instance::{FmiResult, Instance, Logger, MAGIC};
-use super::snapshot::{FmuState, STATE_MAGIC};
+use super::handles;
+use super::instance::{FmiResult, Instance, Logger};
+use super::snapshot::FmuState;
 use super::types::*;
 use super::variables::BaseType;
 use crate::models;
 
-/// The instance behind `c`, or `None` for NULL or a pointer that is not a live instance.
+/// The instance behind `c`, or `None` for NULL or a handle that is not a live instance.
 ///
 /// # Safety
-/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
+/// No other call may use the same instance concurrently (FMI 2.0 forbids it).
 unsafe fn instance<'a>(c: Fmi2Component) -> Option<&'a mut Instance> {
-    let inst = (c as *mut Instance).as_mut()?;
-    (inst.magic == MAGIC).then_some(inst)
+    // SAFETY: the table holds only live instances, from Box::into_raw.
+    handles::lookup(c as usize).map(|p| unsafe { &mut *p })
+}
+
+/// The instance behind `c` for callers outside this module (tests, benches): `f` runs on
+/// it, or `None` is returned for a handle that is not a live instance.
+///
+/// # Safety
+/// As [`instance`].
+pub unsafe fn with_instance<R>(c: Fmi2Component, f: impl FnOnce(&Instance) -> R) -> Option<R> {
+    // SAFETY: as the caller promises.
+    unsafe { instance(c) }.map(|inst| f(inst))
 }
 
 fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
@@ -37,15 +48,15 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 /// boundary. A panic makes the instance `fatal`: its invariants may be broken.
 ///
 /// # Safety
-/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
+/// No other call may use the instance behind `c` concurrently; any value of `c` is
+/// looked up, not dereferenced.
 unsafe fn boundary(c: Fmi2Component, f: Func, body: impl FnOnce(&mut Instance) -> FmiResult) -> Fmi2StatusC {
-    // SAFETY: the host passes the pointer fmi2Instantiate returned (or NULL, refused).
-    if unsafe { instance(c) }.is_none() {
+    let Some(ptr) = handles::lookup(c as usize) else {
         return Status::Error as c_int;
-    }
-    let ptr = c as *mut Instance;
+    };
     let result = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: checked live above; this borrow ends with the closure, even on unwind.
+        // SAFETY: the table holds only live instances; this borrow ends with the closure,
+        // even on unwind.
         let inst = unsafe { &mut *ptr };
         inst.check_call(f)?;
         body(inst)
@@ -172,7 +183,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             CStr::from_ptr(resource_location).to_string_lossy().into_owned()
         };
         let inst = Instance::new(info, name, resources, fmu_type, logger, logging_on != FMI2_FALSE);
-        Some(Box::into_raw(Box::new(inst)) as Fmi2Component)
+        Some(handles::register(Box::new(inst)) as Fmi2Component)
     }));
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
@@ -181,14 +192,16 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// `c` must be NULL or a live instance; it is invalid afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-    let Some(inst) = instance(c) else { return };
+    // A handle freed before is not in the table: nothing happens, and no other instance
+    // can be hit, since handles are never reused.
+    let Some(inst) = handles::unregister(c as usize) else { return };
     let _ = catch_unwind(AssertUnwindSafe(|| {
         // Freeing is legal in every state but startAndEnd; even a fatal instance is freed.
         if inst.state != State::Fatal {
             let _ = inst.check_call(Func::FreeInstance);
         }
-        inst.magic = 0;
-        drop(Box::from_raw(c as *mut Instance));
+        // Dropping it frees the FMU states the host left open too.
+        drop(inst);
     }));
 }
 
@@ -483,37 +496,35 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: Fmi2Component, vr: *con
 
 // ----- FMU state ---------------------------------------------------------------------
 
-/// The FMU state behind `s`, or `None` for NULL or a pointer that is not a live state.
+/// Stores `new` under the handle in `*out`: the open state already there (the standard
+/// lets the host pass one to be overwritten), or a new handle when `*out` is NULL.
+/// `*out` is written only on success.
 ///
 /// # Safety
-/// `s` must be NULL or a pointer returned by fmi2GetFMUstate/fmi2DeSerializeFMUstate and
-/// not yet freed.
-unsafe fn fmu_state<'a>(s: Fmi2FmuState) -> Option<&'a mut FmuState> {
-    let st = (s as *mut FmuState).as_mut()?;
-    (st.magic == STATE_MAGIC).then_some(st)
-}
-
-/// Stores `new` in `*out`: into the state already there (the standard lets the host
-/// pass one to be overwritten) or a new allocation.
-///
-/// # Safety
-/// `out` must be valid for reading and writing; `*out` NULL or a live FMU state.
-unsafe fn store_state(inst: &Instance, f: Func, out: *mut Fmi2FmuState, new: FmuState) -> FmiResult {
-    if (*out).is_null() {
-        *out = Box::into_raw(Box::new(new)) as Fmi2FmuState;
+/// `out` must be valid for reading and writing.
+unsafe fn store_state(inst: &mut Instance, f: Func, out: *mut Fmi2FmuState, new: FmuState) -> FmiResult {
+    let handle = *out as usize;
+    if handle == 0 {
+        let handle = handles::fresh();
+        inst.open_states.insert(handle, new);
+        *out = handle as Fmi2FmuState;
         return Ok(());
     }
-    match fmu_state(*out) {
+    match inst.open_states.get_mut(&handle) {
         Some(old) => {
             *old = new;
             Ok(())
         }
-        None => inst.error(&format!("{}: *FMUstate is neither NULL nor an FMU state of this FMU", f.name())),
+        None => inst.error(&format!("{}: *FMUstate is neither NULL nor an open FMU state of this instance", f.name())),
     }
 }
 
+fn not_open<T>(inst: &Instance, f: Func) -> FmiResult<T> {
+    inst.error(&format!("{}: FMUstate is NULL or not an open FMU state of this instance", f.name()))
+}
+
 /// # Safety
-/// `state` must be valid for reading and writing; `*state` NULL or a live FMU state.
+/// `state` must be valid for reading and writing.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2StatusC {
     let f = Func::GetFmuState;
@@ -528,18 +539,21 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuSt
 }
 
 /// # Safety
-/// `state` must be NULL or a live FMU state.
+/// As every export: `c` NULL or a handle fmi2Instantiate returned; `state` is only looked up.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2StatusC {
-    let s = fmu_state(state);
-    boundary(c, Func::SetFmuState, |inst| match s {
-        Some(s) => inst.set_fmu_state(s),
-        None => inst.error("fmi2SetFMUstate: FMUstate is NULL or not an FMU state of this FMU"),
+    let f = Func::SetFmuState;
+    boundary(c, f, |inst| {
+        // Taken out for the call, which needs the whole instance, and put back.
+        let Some(s) = inst.open_states.remove(&(state as usize)) else { return not_open(inst, f) };
+        let result = inst.set_fmu_state(&s);
+        inst.open_states.insert(state as usize, s);
+        result
     })
 }
 
 /// # Safety
-/// `state` must be NULL or valid for reading and writing; `*state` NULL or a live FMU state.
+/// `state` must be NULL or valid for reading and writing.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2StatusC {
     boundary(c, Func::FreeFmuState, |inst| {
@@ -547,49 +561,44 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuS
             return inst.error("fmi2FreeFMUstate: argument FMUstate is NULL");
         }
         // SAFETY: `state` is non-NULL and valid per the standard.
-        let p = unsafe { *state };
-        if p.is_null() {
+        let handle = unsafe { *state } as usize;
+        if handle == 0 {
             return Ok(());
         }
-        // SAFETY: as above; a pointer that is not a live state is refused, not freed.
-        match unsafe { fmu_state(p) } {
-            Some(st) => {
-                st.magic = 0;
-                // SAFETY: `p` came from Box::into_raw in store_state and is freed once.
-                unsafe {
-                    drop(Box::from_raw(p as *mut FmuState));
-                    *state = std::ptr::null_mut();
-                }
+        match inst.open_states.remove(&handle) {
+            Some(_) => {
+                // SAFETY: as above.
+                unsafe { *state = std::ptr::null_mut() };
                 Ok(())
             }
-            None => inst.error("fmi2FreeFMUstate: *FMUstate is not an FMU state of this FMU"),
+            None => inst.error("fmi2FreeFMUstate: *FMUstate is not an open FMU state of this instance"),
         }
     })
 }
 
 /// # Safety
-/// `state` must be NULL or a live FMU state; `size` NULL or valid for writing.
+/// `size` must be NULL or valid for writing.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2StatusC {
-    let (s, out) = (fmu_state(state), size.as_mut());
+    let out = size.as_mut();
     let f = Func::SerializedFmuStateSize;
-    boundary(c, f, |inst| match (s, out) {
+    boundary(c, f, |inst| match (inst.open_states.get(&(state as usize)), out) {
         (Some(s), Some(out)) => {
             *out = inst.serialize_fmu_state(f, s)?.len();
             Ok(())
         }
-        (None, _) => inst.error("fmi2SerializedFMUstateSize: FMUstate is NULL or not an FMU state of this FMU"),
+        (None, _) => not_open(inst, f),
         (_, None) => null_arg(inst, f, "size", 1),
     })
 }
 
 /// # Safety
-/// `state` must be NULL or a live FMU state; `bytes` must point to `size` bytes.
+/// `bytes` must point to `size` bytes.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize) -> Fmi2StatusC {
-    let (s, out) = (fmu_state(state), slice_mut(bytes as *mut u8, size));
+    let out = slice_mut(bytes as *mut u8, size);
     let f = Func::SerializeFmuState;
-    boundary(c, f, |inst| match (s, out) {
+    boundary(c, f, |inst| match (inst.open_states.get(&(state as usize)), out) {
         (Some(s), Some(out)) => {
             let b = inst.serialize_fmu_state(f, s)?;
             if out.len() < b.len() {
@@ -602,14 +611,13 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuS
             out[..b.len()].copy_from_slice(&b);
             Ok(())
         }
-        (None, _) => inst.error("fmi2SerializeFMUstate: FMUstate is NULL or not an FMU state of this FMU"),
+        (None, _) => not_open(inst, f),
         (_, None) => null_arg(inst, f, "serializedState", size),
     })
 }
 
 /// # Safety
-/// `bytes` must point to `size` bytes; `state` valid for reading and writing with
-/// `*state` NULL or a live FMU state.
+/// `bytes` must point to `size` bytes; `state` valid for reading and writing.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2StatusC {
     let input = slice(bytes as *const u8, size);

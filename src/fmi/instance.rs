@@ -4,7 +4,8 @@
 use std::ffi::CString;
 
 use super::calls::{Func, State};
-use super::snapshot::{FmuState, STATE_MAGIC};
+use super::snapshot::FmuState;
+use std::collections::BTreeMap;
 use super::types::{Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2EventInfo, FmuType, Status, FMI2_FALSE};
 use super::variables::{BaseType, Causality, Initial, VarInfo, Variability};
 use crate::display::Num;
@@ -19,9 +20,6 @@ fn out_of_range(v: &VarInfo, val: f64) -> Option<(&'static str, f64)> {
         _ => None,
     }
 }
-
-/// Marks a live instance, so that a stale or foreign pointer is refused, not used.
-pub const MAGIC: u64 = 0x5645_4849_434c_4546; // "VEHICLEF"
 
 /// The host's logger and environment pointer.
 pub struct Logger {
@@ -48,7 +46,6 @@ impl Logger {
 pub type FmiResult<T = ()> = Result<T, Status>;
 
 pub struct Instance {
-    pub magic: u64,
     pub info: &'static ModelInfo,
     pub name: CString,
     pub resource_location: String,
@@ -76,6 +73,10 @@ pub struct Instance {
     /// the last fmi2DoStep, so that an fmi2SetReal of its value at the same communication
     /// point keeps the derivative (the standard prescribes no order of the two calls).
     derivative_fresh: Vec<bool>,
+    /// The FMU states the host holds, by handle ([`super::handles::fresh`]): freed with
+    /// the instance, as FMI 2.0 requires of fmi2FreeInstance, and found by look-up, so a
+    /// freed or foreign handle is refused without being dereferenced.
+    pub open_states: BTreeMap<usize, FmuState>,
 }
 
 impl Instance {
@@ -89,7 +90,6 @@ impl Instance {
         logging_on: bool,
     ) -> Instance {
         let mut inst = Instance {
-            magic: MAGIC,
             info,
             name,
             resource_location,
@@ -106,6 +106,7 @@ impl Instance {
             outputs_stale: true,
             derived: Vec::new(),
             derivative_fresh: Vec::new(),
+            open_states: BTreeMap::new(),
         };
         let states = inst.model.state_indices();
         inst.derived = info
@@ -641,7 +642,6 @@ impl Instance {
     /// A complete copy of the instance's state.
     pub fn get_fmu_state(&self) -> FmuState {
         FmuState {
-            magic: STATE_MAGIC,
             info: self.info,
             fmu_type: self.fmu_type,
             state: self.state,

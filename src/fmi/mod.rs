@@ -5,9 +5,11 @@
 //!   boundary.
 //! * [`calls`]: the legal call sequence as a table of allowed states per function.
 //! * [`instance`]: the safe instance, shared by every model.
+//! * [`handles`]: the handles the host holds, never reused, looked up before use.
 
 pub mod calls;
 pub mod exports;
+pub mod handles;
 pub mod instance;
 pub mod snapshot;
 pub mod types;

@@ -26,9 +26,6 @@ use super::types::FmuType;
 use crate::models::wire::{fnv1a64, Reader, Writer};
 use crate::models::{Model, ModelInfo};
 
-/// Marks a live FMU state, so that a stale or foreign pointer is refused.
-pub const STATE_MAGIC: u64 = 0x5346_4d55_5354_4154; // "SFMUSTAT"
-
 /// First bytes of a serialized FMU state.
 pub const MAGIC: &[u8; 8] = b"VFMUSTAT";
 /// Version of the serialized format this library writes and reads.
@@ -38,7 +35,6 @@ pub const HEADER_LEN: usize = 28;
 
 /// A copy of an instance's complete state.
 pub struct FmuState {
-    pub magic: u64,
     pub info: &'static ModelInfo,
     pub fmu_type: FmuType,
     pub state: State,
@@ -55,7 +51,6 @@ pub struct FmuState {
 impl Clone for FmuState {
     fn clone(&self) -> Self {
         FmuState {
-            magic: self.magic,
             info: self.info,
             fmu_type: self.fmu_type,
             state: self.state,
@@ -188,6 +183,6 @@ impl FmuState {
         if r.remaining() != 0 {
             return Err(format!("{} unread bytes after the model's data at offset {}", r.remaining(), r.position()));
         }
-        Ok(FmuState { magic: STATE_MAGIC, info, fmu_type, state, time, stop_time, tolerance, outputs_stale, values, derivative_fresh, model })
+        Ok(FmuState { info, fmu_type, state, time, stop_time, tolerance, outputs_stale, values, derivative_fresh, model })
     }
 }
