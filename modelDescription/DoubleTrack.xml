@@ -362,7 +362,7 @@
   </ScalarVariable>
   <ScalarVariable name="v" valueReference="67" causality="output" variability="continuous" initial="exact"
     description="Speed of the vehicle-frame origin O (on the ground below the CG), sqrt(v_x^2+v_y^2); its start value sets the initial speed">
-    <Real declaredType="Velocity" start="20"/>
+    <Real declaredType="Velocity" min="-150" max="150" start="20"/>
   </ScalarVariable>
   <ScalarVariable name="beta" valueReference="68" causality="output" variability="continuous" initial="exact"
     description="Side-slip angle atan2(v_y, v_x); its start value sets the initial side-slip">
@@ -370,39 +370,39 @@
   </ScalarVariable>
   <ScalarVariable name="r" valueReference="69" causality="output" variability="continuous" initial="exact"
     description="Yaw rate">
-    <Real declaredType="AngularVelocity" start="0"/>
+    <Real declaredType="AngularVelocity" min="-20" max="20" start="0"/>
   </ScalarVariable>
   <ScalarVariable name="phi" valueReference="70" causality="output" variability="continuous" initial="exact"
     description="Roll angle, positive when the body leans to the right (as in a left turn)">
-    <Real declaredType="Angle" start="0"/>
+    <Real declaredType="Angle" min="-1.5707963267948966" max="1.5707963267948966" start="0"/>
   </ScalarVariable>
   <ScalarVariable name="p" valueReference="71" causality="output" variability="continuous" initial="exact"
     description="Roll rate d(phi)/dt">
-    <Real declaredType="AngularVelocity" start="0"/>
+    <Real declaredType="AngularVelocity" min="-20" max="20" start="0"/>
   </ScalarVariable>
   <ScalarVariable name="theta" valueReference="72" causality="output" variability="continuous" initial="exact"
     description="Pitch angle, positive nose down (as under braking)">
-    <Real declaredType="Angle" start="0"/>
+    <Real declaredType="Angle" min="-1.5707963267948966" max="1.5707963267948966" start="0"/>
   </ScalarVariable>
   <ScalarVariable name="q" valueReference="73" causality="output" variability="continuous" initial="exact"
     description="Pitch rate d(theta)/dt">
-    <Real declaredType="AngularVelocity" start="0"/>
+    <Real declaredType="AngularVelocity" min="-20" max="20" start="0"/>
   </ScalarVariable>
   <ScalarVariable name="omega_fl" valueReference="74" causality="output" variability="continuous" initial="calculated"
     description="Angular velocity of the front-left wheel; starts free-rolling (zero slip)">
-    <Real declaredType="AngularVelocity"/>
+    <Real declaredType="AngularVelocity" min="-10000" max="10000"/>
   </ScalarVariable>
   <ScalarVariable name="omega_fr" valueReference="75" causality="output" variability="continuous" initial="calculated"
     description="Angular velocity of the front-right wheel; starts free-rolling (zero slip)">
-    <Real declaredType="AngularVelocity"/>
+    <Real declaredType="AngularVelocity" min="-10000" max="10000"/>
   </ScalarVariable>
   <ScalarVariable name="omega_rl" valueReference="76" causality="output" variability="continuous" initial="calculated"
     description="Angular velocity of the rear-left wheel; starts free-rolling (zero slip)">
-    <Real declaredType="AngularVelocity"/>
+    <Real declaredType="AngularVelocity" min="-10000" max="10000"/>
   </ScalarVariable>
   <ScalarVariable name="omega_rr" valueReference="77" causality="output" variability="continuous" initial="calculated"
     description="Angular velocity of the rear-right wheel; starts free-rolling (zero slip)">
-    <Real declaredType="AngularVelocity"/>
+    <Real declaredType="AngularVelocity" min="-10000" max="10000"/>
   </ScalarVariable>
   <ScalarVariable name="x" valueReference="78" causality="output" variability="continuous" initial="exact"
     description="Ground-frame x position of O">
@@ -418,11 +418,11 @@
   </ScalarVariable>
   <ScalarVariable name="v_x" valueReference="81" causality="output" variability="continuous" initial="calculated"
     description="Longitudinal velocity of O in the vehicle frame">
-    <Real declaredType="Velocity"/>
+    <Real declaredType="Velocity" min="-150" max="150"/>
   </ScalarVariable>
   <ScalarVariable name="v_y" valueReference="82" causality="output" variability="continuous" initial="calculated"
     description="Lateral velocity of O in the vehicle frame">
-    <Real declaredType="Velocity"/>
+    <Real declaredType="Velocity" min="-150" max="150"/>
   </ScalarVariable>
   <ScalarVariable name="a_x" valueReference="83" causality="output" variability="continuous" initial="calculated"
     description="Longitudinal CG acceleration in the vehicle frame (all horizontal forces over m)">

@@ -214,7 +214,7 @@
   </ScalarVariable>
   <ScalarVariable name="v" valueReference="34" causality="output" variability="continuous" initial="exact"
     description="Speed of the CG, sqrt(v_x^2+v_y^2); its start value sets the initial speed">
-    <Real declaredType="Velocity" start="20"/>
+    <Real declaredType="Velocity" min="-150" max="150" start="20"/>
   </ScalarVariable>
   <ScalarVariable name="beta" valueReference="35" causality="output" variability="continuous" initial="exact"
     description="Vehicle side-slip angle atan2(v_y, v_x); its start value sets the initial side-slip">
@@ -222,15 +222,15 @@
   </ScalarVariable>
   <ScalarVariable name="r" valueReference="36" causality="output" variability="continuous" initial="exact"
     description="Yaw rate">
-    <Real declaredType="AngularVelocity" start="0"/>
+    <Real declaredType="AngularVelocity" min="-20" max="20" start="0"/>
   </ScalarVariable>
   <ScalarVariable name="omega_f" valueReference="37" causality="output" variability="continuous" initial="calculated"
     description="Angular velocity of the front wheel; starts free-rolling (zero slip)">
-    <Real declaredType="AngularVelocity"/>
+    <Real declaredType="AngularVelocity" min="-10000" max="10000"/>
   </ScalarVariable>
   <ScalarVariable name="omega_r" valueReference="38" causality="output" variability="continuous" initial="calculated"
     description="Angular velocity of the rear wheel; starts free-rolling (zero slip)">
-    <Real declaredType="AngularVelocity"/>
+    <Real declaredType="AngularVelocity" min="-10000" max="10000"/>
   </ScalarVariable>
   <ScalarVariable name="x" valueReference="39" causality="output" variability="continuous" initial="exact"
     description="Ground-frame x position of the CG">
@@ -246,11 +246,11 @@
   </ScalarVariable>
   <ScalarVariable name="v_x" valueReference="42" causality="output" variability="continuous" initial="calculated"
     description="Longitudinal velocity of the CG in the body frame, v*cos(beta)">
-    <Real declaredType="Velocity"/>
+    <Real declaredType="Velocity" min="-150" max="150"/>
   </ScalarVariable>
   <ScalarVariable name="v_y" valueReference="43" causality="output" variability="continuous" initial="calculated"
     description="Lateral velocity of the CG in the body frame, v*sin(beta)">
-    <Real declaredType="Velocity"/>
+    <Real declaredType="Velocity" min="-150" max="150"/>
   </ScalarVariable>
   <ScalarVariable name="a_x" valueReference="44" causality="output" variability="continuous" initial="calculated"
     description="Longitudinal CG acceleration in the body frame, centripetal part included: dv_x/dt - r*v_y">

@@ -578,16 +578,21 @@ fn a_ramp_that_would_leave_an_input_s_range_is_refused_and_loses_nothing() {
 
 #[test]
 fn start_values_that_overflow_the_model_fail_exit_initialization_and_can_be_corrected() {
-    // v = 1e200 m/s is a valid number but the drag (~v^2) overflows: refused at
+    // v = 1e200 m/s is outside the declared speed range: refused when set. At 150 m/s
+    // a mass of 1e-306 kg is a valid parameter, but the drag's deceleration F/m overflows: refused at
     // fmi2ExitInitializationMode with a non-finite variable named, still in
-    // initialization mode, so that a corrected start value can be set and accepted.
+    // initialization mode, so that a corrected value can be set and accepted.
     let host = Host::new();
     let c = host.instantiate(&guid());
-    set(c, vr::V, 1e200);
+    let huge = 1e200;
+    assert_eq!(unsafe { fmi2SetReal(c, &vr::V, 1, &huge) }, 3);
+    assert!(host.last().contains("v = 1e200 is above its maximum 150"), "{}", host.last());
+    set(c, vr::V, 150.0);
+    set(c, vr::M, 1e-306);
     assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
     assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 3);
     assert!(host.last().contains("cannot be evaluated") && host.last().contains("inf"), "{}", host.last());
-    set(c, vr::V, 20.0);
+    set(c, vr::M, 1200.0);
     assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0, "{}", host.last());
     step(c, 0.0);
     unsafe { fmi2FreeInstance(c) };

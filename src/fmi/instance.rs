@@ -1,25 +1,16 @@
 //! The safe FMU instance: values, call-sequence state, logging, and the model behind it.
 //! Every `fmi2*` export ends in one method here; none of them is `unsafe`.
 
+use std::collections::BTreeMap;
 use std::ffi::CString;
 
 use super::calls::{Func, State};
 use super::snapshot::FmuState;
-use std::collections::BTreeMap;
 use super::types::{Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2EventInfo, FmuType, Status, FMI2_FALSE};
-use super::variables::{BaseType, Causality, Initial, VarInfo, Variability};
+use super::variables::{state_out_of_range, BaseType, Causality, Initial, VarInfo, Variability};
 use crate::display::Num;
+use crate::models::ode::MAX_COMMUNICATION_STEP;
 use crate::models::{Model, ModelInfo};
-
-/// `Some((what, bound))` when `val` is outside `v`'s declared range (a NaN is outside
-/// every bound), for the messages of fmi2SetReal and of a ramp in fmi2DoStep.
-fn out_of_range(v: &VarInfo, val: f64) -> Option<(&'static str, f64)> {
-    match (v.min, v.max) {
-        (Some(lo), _) if !(val >= lo) => Some(("below its minimum", lo)),
-        (_, Some(hi)) if !(val <= hi) => Some(("above its maximum", hi)),
-        _ => None,
-    }
-}
 
 /// The host's logger and environment pointer.
 pub struct Logger {
@@ -252,8 +243,14 @@ impl Instance {
 
     /// Every value within its declared range, and the model's own checks of parameters
     /// and start values; the message names the culprit and its value.
-    fn check_values(&self, f: &str, values: &[f64]) -> FmiResult {
+    /// Checks `values` against the declared ranges and the model's own checks; with
+    /// `outputs_too` false, the computed variables are left out (stale copies, recomputed
+    /// from the state when read).
+    fn check_values(&self, f: &str, values: &[f64], outputs_too: bool) -> FmiResult {
         for (v, &val) in self.info.variables.iter().zip(values) {
+            if !outputs_too && matches!(v.causality, Causality::Output | Causality::Local) {
+                continue;
+            }
             let below = v.min.is_some_and(|lo| val < lo);
             let above = v.max.is_some_and(|hi| val > hi);
             if below || above {
@@ -275,7 +272,7 @@ impl Instance {
 
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
         let f = "fmi2ExitInitializationMode";
-        self.check_values(f, &self.values)?;
+        self.check_values(f, &self.values, true)?;
         if let Err(e) = self.model.initialize(&mut self.values) {
             return self.error(&format!("{f}: {e}"));
         }
@@ -421,7 +418,7 @@ impl Instance {
             // Parameters are checked against min/max, with the model's own checks, at
             // fmi2ExitInitializationMode; inputs here, since nothing checks them later.
             if v.causality != Causality::Parameter {
-                if let Some((what, bound)) = out_of_range(v, val) {
+                if let Some((what, bound)) = v.out_of_range(val) {
                     return self.error(&format!("{}: {} = {} is {what} {}; nothing was set", f.name(), v.name, Num(val), Num(bound)));
                 }
             }
@@ -451,6 +448,7 @@ impl Instance {
         if !t.is_finite() {
             return self.error(&format!("fmi2DoStep: currentCommunicationPoint = {t} is not finite"));
         }
+
         // The master's time and ours may differ by rounding of t + h; more is a mistake
         // (a slack growing with h would let a long step skip the gap unintegrated).
         let slack = 1e-9 * self.time.abs().max(1.0);
@@ -459,6 +457,14 @@ impl Instance {
                 "fmi2DoStep: currentCommunicationPoint = {} differs from the FMU's time {}",
                 Num(t),
                 Num(self.time)
+            ));
+        }
+        // The integrator's budget grows with h; bounded h, bounded time per call.
+        if h > MAX_COMMUNICATION_STEP {
+            return self.error(&format!(
+                "fmi2DoStep: communicationStepSize = {} s is longer than the largest step, {} s, that one call integrates (a bounded time per call); split it",
+                Num(h),
+                Num(MAX_COMMUNICATION_STEP)
             ));
         }
         // At a large time, t + h is t plus a few ulps at best: the integrators' steps could
@@ -482,7 +488,7 @@ impl Instance {
             }
             let (v, end) = (&self.info.variables[i], self.values[i] + du * h);
             // (Every input is bounded, so an infinite end value is out of range too.)
-            if let Some((what, bound)) = out_of_range(v, end) {
+            if let Some((what, bound)) = v.out_of_range(end) {
                 return self.error(&format!(
                     "fmi2DoStep: the ramp of {} (derivative {} per s from {}) reaches {} at t + h = {} s, {what} {}; the state at t is kept",
                     v.name,
@@ -495,7 +501,7 @@ impl Instance {
             }
         }
         let before = self.model.stats();
-        if let Err(e) = self.model.do_step(&mut self.values, t, h) {
+        if let Err(e) = self.model.do_step(&mut self.values, self.info.variables, t, h) {
             return self.error(&format!("fmi2DoStep from t = {} s with h = {} s: {e}; the state at t is kept", Num(t), Num(h)));
         }
         self.time = t + h;
@@ -724,7 +730,15 @@ impl Instance {
         // accepted: the same checks, so that an edited or corrupted blob with a valid
         // checksum cannot bring in what initialization would have refused.
         if !matches!(s.state, State::Instantiated | State::InitializationMode) {
-            self.check_values(f, &s.values)?;
+            self.check_values(f, &s.values, !s.outputs_stale)?;
+            // The integrator's own copy of the state too, which the values only mirror.
+            let indices = s.model.state_indices();
+            let mut x = [0.0; 64];
+            let x = x.get_mut(..indices.len()).expect("no model has more than 64 states");
+            s.model.states(x);
+            if let Some(what) = state_out_of_range(self.info.variables, indices, x) {
+                return self.error(&format!("{f}: the state's {what}"));
+            }
         }
         // What fmi2SetupExperiment accepts: a stopTime not before the time.
         if let Some(stop) = s.stop_time.filter(|&t| !(t >= s.time)) {

@@ -56,3 +56,26 @@ pub struct VarInfo {
     pub max: Option<f64>,
     pub unit: &'static str,
 }
+
+impl VarInfo {
+    /// Whether `val` breaks the declared range: which bound and its value, or `None`
+    /// (a NaN breaks both, the comparisons being written to reject it).
+    pub fn out_of_range(&self, val: f64) -> Option<(&'static str, f64)> {
+        match (self.min, self.max) {
+            (Some(lo), _) if !(val >= lo) => Some(("below its minimum", lo)),
+            (_, Some(hi)) if !(val <= hi) => Some(("above its maximum", hi)),
+            _ => None,
+        }
+    }
+}
+
+/// The first of the continuous states `x` (at value positions `indices`) outside its
+/// declared range, described with its value and bound.
+pub fn state_out_of_range(vars: &[VarInfo], indices: &[usize], x: &[f64]) -> Option<String> {
+    indices.iter().zip(x).find_map(|(&i, &val)| {
+        let v = &vars[i];
+        v.out_of_range(val).map(|(what, bound)| {
+            format!("{} = {} is {what} {} {}", v.name, crate::display::Num(val), crate::display::Num(bound), v.unit)
+        })
+    })
+}

@@ -66,9 +66,10 @@ pub trait Model: Send {
     /// Advances the state from `t` to `t + h` with the inputs of `values` held constant,
     /// and writes the new state into `values`; every other computed variable is then
     /// stale until [`Model::update_outputs`] (the caller computes them when they are
-    /// read, so that a master reading states only pays for no output evaluation). On
-    /// error neither the state nor `values` change.
-    fn do_step(&mut self, values: &mut [f64], t: f64, h: f64) -> Result<(), String>;
+    /// read, so that a master reading states only pays for no output evaluation). The
+    /// integration takes at most [`ode::step_budget`]`(h)` steps, and a new state outside
+    /// the ranges of `vars` fails the step. On error neither the state nor `values` change.
+    fn do_step(&mut self, values: &mut [f64], vars: &[VarInfo], t: f64, h: f64) -> Result<(), String>;
     /// Total integrator work so far.
     fn stats(&self) -> Stats;
 

@@ -17,6 +17,7 @@ use num_dual::{Derivative, Dual64, DualSVec64};
 
 use super::wire::{Reader, Writer};
 use super::Model;
+use crate::fmi::variables::{state_out_of_range, VarInfo};
 use crate::integrator::{Etdrk4, OdeSystem, Rodas4, Stats};
 use crate::physics::scalar::Real;
 
@@ -154,6 +155,25 @@ pub const EXPONENTIAL_MIN_RTOL: f64 = 1e-8;
 /// back to RODAS4: this doubles with each further fallback up to
 /// [`EXPONENTIAL_MAX_BACKOFF`], and is 0 again after a success.
 const EXPONENTIAL_MAX_BACKOFF: u64 = 64;
+
+/// RODAS4 steps one fmi2DoStep may take: a base for the steps after an input jump plus a
+/// rate per simulated second, so that a call's cost is bounded and proportional to the
+/// step asked for. The FMU's own work stays far below it: 100 to 700 steps per simulated
+/// second, up to 80 in a 10 ms call after an input jump (`cargo bench --bench call_bounds`).
+///
+/// ```text
+/// budget(h) = STEP_BUDGET_BASE + STEP_BUDGET_PER_SECOND * h
+/// ```
+pub const STEP_BUDGET_BASE: u64 = 1_000;
+/// See [`STEP_BUDGET_BASE`].
+pub const STEP_BUDGET_PER_SECOND: u64 = 2_000;
+/// The largest communication step: the budget stays at most 121,000 steps per call.
+pub const MAX_COMMUNICATION_STEP: f64 = 60.0;
+
+/// The step budget of a communication step of `h` seconds (`h <= MAX_COMMUNICATION_STEP`).
+pub fn step_budget(h: f64) -> u64 {
+    STEP_BUDGET_BASE + (STEP_BUDGET_PER_SECOND as f64 * h.clamp(0.0, MAX_COMMUNICATION_STEP)).ceil() as u64
+}
 
 /// An integrator's work counters, in the serialized FMU state.
 fn write_stats(w: &mut Writer, s: &Stats) {
@@ -293,7 +313,7 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
         Self::evaluate(&model, &self.x, &u, |i, v| values[i] = v);
     }
 
-    fn do_step(&mut self, values: &mut [f64], t: f64, h: f64) -> Result<(), String> {
+    fn do_step(&mut self, values: &mut [f64], vars: &[VarInfo], t: f64, h: f64) -> Result<(), String> {
         let model = M::from_values(values);
         let sys = Ramp { model: &model, t0: t, u0: Self::inputs(values), du: self.du };
         let mut y = self.x;
@@ -325,11 +345,23 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
             }
         }
         let mut ig = self.integrator.clone();
+        ig.max_steps = ig.max_steps.min(step_budget(h));
         if !done {
-            ig.integrate(&sys, &mut y, t, t + h).map_err(|e| format!("integration failed: {e}"))?;
+            ig.integrate(&sys, &mut y, t, t + h).map_err(|e| match e {
+                crate::integrator::rodas4::Failure::TooManySteps { .. } => format!(
+                    "integration failed: {e}, the budget of {} + {} per simulated second for this step; a motion this hard to follow is outside the model's range",
+                    STEP_BUDGET_BASE, STEP_BUDGET_PER_SECOND
+                ),
+                e => format!("integration failed: {e}"),
+            })?;
         }
         let mut x: [f64; N] = y.into();
         M::from_basis(&mut x);
+        // A state outside its declared range would be refused by fmi2SetReal,
+        // initialization and deserialization alike: the step that reaches it fails.
+        if let Some(what) = state_out_of_range(vars, &M::STATES, &x) {
+            return Err(format!("the state leaves the model's range at t + h = {} s: {what}", t + h));
+        }
         self.x = x;
         self.integrator = ig;
         self.exponential = exponential;
@@ -462,6 +494,9 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
             return Err(format!("largest step size = {h_max} is not > 0"));
         }
         let max_steps = r.u64("most steps per call")?;
+        if max_steps > Rodas4::<N>::default().max_steps {
+            return Err(format!("most steps per call = {max_steps} exceeds the integrator's cap {}", Rodas4::<N>::default().max_steps));
+        }
         let h = r.finite("proposed step size")?;
         if h < 0.0 {
             return Err(format!("proposed step size = {h} is negative"));
