@@ -3,7 +3,8 @@
 //!
 //! - the Rust targets of win64 and darwin64 (`rustup target add`);
 //! - Debian's packages, with apt-get when we are root: mingw-w64's gcc (win64's linker),
-//!   Wine (runs the win64 binary in the tests) and libtbb12 (ecospy's native library);
+//!   Wine (runs the win64 binary in the tests), libtbb12 (ecospy's native library) and
+//!   valgrind (memcheck of the linux64 binary);
 //! - zig and cargo-zigbuild (linux64 against glibc 2.17, darwin64), pinned in
 //!   `xtask/cross-requirements.txt`, into the venv `target/cross-venv`.
 //!
@@ -16,11 +17,12 @@ use crate::platforms::{Os, PLATFORMS};
 use crate::{run, Result};
 
 /// Debian packages: (package, a file it installs that tells whether it is there, why).
-const DEBIAN_PACKAGES: [(&str, &str, &str); 4] = [
+const DEBIAN_PACKAGES: [(&str, &str, &str); 5] = [
     ("gcc-mingw-w64-x86-64", "/usr/bin/x86_64-w64-mingw32-gcc", "the linker of win64"),
     ("wine64", "/usr/lib/wine/wine64", "runs the win64 binary in tests/test_wine.py"),
     ("wine", "/usr/bin/wine-stable", "the `wine` command, for wine64"),
     ("libtbb12", "/usr/lib/x86_64-linux-gnu/libtbb.so.12", "ecospy's native library needs libtbb.so.12"),
+    ("valgrind", "/usr/bin/valgrind", "memcheck over the linux64 binary in tests/test_valgrind.py"),
 ];
 
 pub fn cross_venv(root: &Path) -> PathBuf {
