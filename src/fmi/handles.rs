@@ -47,7 +47,14 @@ pub fn lookup(handle: usize) -> Option<*mut Instance> {
 
 /// Removes `handle` and gives the instance back to be dropped; `None` if it is not live.
 pub fn unregister(handle: usize) -> Option<Box<Instance>> {
-    let p = instances().remove(&handle)?;
+    let mut table = instances();
+    let p = table.remove(&handle)?;
+    if table.is_empty() {
+        // An empty BTreeMap keeps its root node; a host that unloads the library after
+        // freeing every instance (fmpy does, after each simulation) would lose it.
+        *table = BTreeMap::new();
+    }
+    drop(table);
     // SAFETY: `p` came from Box::into_raw in `register` and left the table just now, so
     // this is its only owner.
     Some(unsafe { Box::from_raw(p as *mut Instance) })
