@@ -94,199 +94,199 @@
   <ModelVariables>
   <ScalarVariable name="m" valueReference="0" causality="parameter" variability="fixed" initial="exact"
     description="Vehicle mass, all of it in the sprung body (CTU Table 2)">
-    <Real declaredType="Mass" start="1200"/>
+    <Real declaredType="Mass" start="1200" min="100" max="50000" nominal="1500"/>
   </ScalarVariable>
   <ScalarVariable name="I_xx" valueReference="1" causality="parameter" variability="fixed" initial="exact"
     description="Roll moment of inertia about the CG (compact car; README: default vehicle)">
-    <Real declaredType="Inertia" start="450"/>
+    <Real declaredType="Inertia" start="450" min="10" max="1e5" nominal="500"/>
   </ScalarVariable>
   <ScalarVariable name="I_yy" valueReference="2" causality="parameter" variability="fixed" initial="exact"
     description="Pitch moment of inertia about the CG (compact car; README: default vehicle)">
-    <Real declaredType="Inertia" start="2100"/>
+    <Real declaredType="Inertia" start="2100" min="10" max="1e6" nominal="2000"/>
   </ScalarVariable>
   <ScalarVariable name="I_zz" valueReference="3" causality="parameter" variability="fixed" initial="exact"
     description="Yaw moment of inertia about the CG (CTU Table 2)">
-    <Real declaredType="Inertia" start="2688"/>
+    <Real declaredType="Inertia" start="2688" min="10" max="1e6" nominal="2500"/>
   </ScalarVariable>
   <ScalarVariable name="l_f" valueReference="4" causality="parameter" variability="fixed" initial="exact"
     description="Distance from the CG to the front axle (CTU Table 2)">
-    <Real declaredType="Length" start="1.4"/>
+    <Real declaredType="Length" start="1.4" min="0.1" max="10" nominal="1.5"/>
   </ScalarVariable>
   <ScalarVariable name="l_r" valueReference="5" causality="parameter" variability="fixed" initial="exact"
     description="Distance from the CG to the rear axle (CTU Table 2)">
-    <Real declaredType="Length" start="1.6"/>
+    <Real declaredType="Length" start="1.6" min="0.1" max="10" nominal="1.5"/>
   </ScalarVariable>
   <ScalarVariable name="w_f" valueReference="6" causality="parameter" variability="fixed" initial="exact"
     description="Front half track: lateral distance from the centre line to a front wheel (compact car, 1.50 m track)">
-    <Real declaredType="Length" start="0.75" min="0"/>
+    <Real declaredType="Length" start="0.75" min="0" max="2" nominal="0.75"/>
   </ScalarVariable>
   <ScalarVariable name="w_r" valueReference="7" causality="parameter" variability="fixed" initial="exact"
     description="Rear half track (compact car, 1.50 m track)">
-    <Real declaredType="Length" start="0.75" min="0"/>
+    <Real declaredType="Length" start="0.75" min="0" max="2" nominal="0.75"/>
   </ScalarVariable>
   <ScalarVariable name="h" valueReference="8" causality="parameter" variability="fixed" initial="exact"
     description="CG height above the roll and pitch axes, which lie on the ground (compact car)">
-    <Real declaredType="Length" start="0.5" min="0"/>
+    <Real declaredType="Length" start="0.5" min="0" max="3" nominal="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="K_phi" valueReference="9" causality="parameter" variability="fixed" initial="exact"
     description="Roll stiffness of the suspension (gives about 5 deg/g roll gradient)">
-    <Real declaredType="RotationalStiffness" start="70000"/>
+    <Real declaredType="RotationalStiffness" start="70000" min="1000" max="1e7" nominal="70000"/>
   </ScalarVariable>
   <ScalarVariable name="D_phi" valueReference="10" causality="parameter" variability="fixed" initial="exact"
     description="Roll damping of the suspension (damping ratio about 0.3)">
-    <Real declaredType="RotationalDamping" start="4000"/>
+    <Real declaredType="RotationalDamping" start="4000" min="0" max="1e6" nominal="4000"/>
   </ScalarVariable>
   <ScalarVariable name="K_theta" valueReference="11" causality="parameter" variability="fixed" initial="exact"
     description="Pitch stiffness of the suspension (gives about 2 deg/g pitch gradient)">
-    <Real declaredType="RotationalStiffness" start="175000"/>
+    <Real declaredType="RotationalStiffness" start="175000" min="1000" max="1e7" nominal="175000"/>
   </ScalarVariable>
   <ScalarVariable name="D_theta" valueReference="12" causality="parameter" variability="fixed" initial="exact"
     description="Pitch damping of the suspension (damping ratio about 0.3)">
-    <Real declaredType="RotationalDamping" start="12000"/>
+    <Real declaredType="RotationalDamping" start="12000" min="0" max="1e6" nominal="12000"/>
   </ScalarVariable>
   <ScalarVariable name="R_w" valueReference="13" causality="parameter" variability="fixed" initial="exact"
     description="Effective wheel radius, all four wheels (CTU Table 2)">
-    <Real declaredType="Length" start="0.33"/>
+    <Real declaredType="Length" start="0.33" min="0.1" max="2" nominal="0.33"/>
   </ScalarVariable>
   <ScalarVariable name="I_w" valueReference="14" causality="parameter" variability="fixed" initial="exact"
     description="Spin moment of inertia of one wheel (CTU Table 2)">
-    <Real declaredType="Inertia" start="1.0"/>
+    <Real declaredType="Inertia" start="1.0" min="0.1" max="100" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="k_roll" valueReference="15" causality="parameter" variability="fixed" initial="exact"
     description="Rolling-resistance coefficient: a rolling wheel decelerates by k_roll*F_z (CTU Table 2)">
-    <Real declaredType="RollingResistance" start="0.01"/>
+    <Real declaredType="RollingResistance" start="0.01" min="0" max="1" nominal="0.01"/>
   </ScalarVariable>
   <ScalarVariable name="c_air" valueReference="16" causality="parameter" variability="fixed" initial="exact"
     description="Aerodynamic drag coefficient (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="0.3" min="0"/>
+    <Real declaredType="Dimensionless" start="0.3" min="0" max="2" nominal="0.3"/>
   </ScalarVariable>
   <ScalarVariable name="rho_air" valueReference="17" causality="parameter" variability="fixed" initial="exact"
     description="Air density (CTU Table 2)">
-    <Real declaredType="Density" start="1.2"/>
+    <Real declaredType="Density" start="1.2" min="0" max="2" nominal="1.2"/>
   </ScalarVariable>
   <ScalarVariable name="A_front" valueReference="18" causality="parameter" variability="fixed" initial="exact"
     description="Frontal area (CTU Table 2)">
-    <Real declaredType="Area" start="2.0"/>
+    <Real declaredType="Area" start="2.0" min="0" max="20" nominal="2"/>
   </ScalarVariable>
   <ScalarVariable name="g" valueReference="19" causality="parameter" variability="fixed" initial="exact"
     description="Gravitational acceleration">
-    <Real declaredType="Acceleration" start="9.81" min="0"/>
+    <Real declaredType="Acceleration" start="9.81" min="0" max="30" nominal="9.81"/>
   </ScalarVariable>
   <ScalarVariable name="B_x_f" valueReference="20" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula stiffness factor, longitudinal, front wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="15"/>
+    <Real declaredType="Dimensionless" start="15" min="0.1" max="50" nominal="10"/>
   </ScalarVariable>
   <ScalarVariable name="C_x_f" valueReference="21" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula shape factor, longitudinal, front wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="1.7"/>
+    <Real declaredType="Dimensionless" start="1.7" min="0.1" max="5" nominal="1.7"/>
   </ScalarVariable>
   <ScalarVariable name="D_x_f" valueReference="22" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula peak factor (friction coefficient; multiplied by mu and F_z), longitudinal, front wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="1"/>
+    <Real declaredType="Dimensionless" start="1" min="0" max="3" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="E_x_f" valueReference="23" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula curvature factor, longitudinal, front wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="-0.5"/>
+    <Real declaredType="Dimensionless" start="-0.5" min="-10" max="1" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="B_y_f" valueReference="24" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula stiffness factor, lateral, front wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="6.9"/>
+    <Real declaredType="Dimensionless" start="6.9" min="0.1" max="50" nominal="10"/>
   </ScalarVariable>
   <ScalarVariable name="C_y_f" valueReference="25" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula shape factor, lateral, front wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="1.8"/>
+    <Real declaredType="Dimensionless" start="1.8" min="0.1" max="5" nominal="1.7"/>
   </ScalarVariable>
   <ScalarVariable name="D_y_f" valueReference="26" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula peak factor (friction coefficient; multiplied by mu and F_z), lateral, front wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="1"/>
+    <Real declaredType="Dimensionless" start="1" min="0" max="3" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="E_y_f" valueReference="27" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula curvature factor, lateral, front wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="0.1"/>
+    <Real declaredType="Dimensionless" start="0.1" min="-10" max="1" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="B_x_r" valueReference="28" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula stiffness factor, longitudinal, rear wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="15"/>
+    <Real declaredType="Dimensionless" start="15" min="0.1" max="50" nominal="10"/>
   </ScalarVariable>
   <ScalarVariable name="C_x_r" valueReference="29" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula shape factor, longitudinal, rear wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="1.7"/>
+    <Real declaredType="Dimensionless" start="1.7" min="0.1" max="5" nominal="1.7"/>
   </ScalarVariable>
   <ScalarVariable name="D_x_r" valueReference="30" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula peak factor (friction coefficient; multiplied by mu and F_z), longitudinal, rear wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="1"/>
+    <Real declaredType="Dimensionless" start="1" min="0" max="3" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="E_x_r" valueReference="31" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula curvature factor, longitudinal, rear wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="-0.5"/>
+    <Real declaredType="Dimensionless" start="-0.5" min="-10" max="1" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="B_y_r" valueReference="32" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula stiffness factor, lateral, rear wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="6.9"/>
+    <Real declaredType="Dimensionless" start="6.9" min="0.1" max="50" nominal="10"/>
   </ScalarVariable>
   <ScalarVariable name="C_y_r" valueReference="33" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula shape factor, lateral, rear wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="1.8"/>
+    <Real declaredType="Dimensionless" start="1.8" min="0.1" max="5" nominal="1.7"/>
   </ScalarVariable>
   <ScalarVariable name="D_y_r" valueReference="34" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula peak factor (friction coefficient; multiplied by mu and F_z), lateral, rear wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="1"/>
+    <Real declaredType="Dimensionless" start="1" min="0" max="3" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="E_y_r" valueReference="35" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula curvature factor, lateral, rear wheels (CTU Table 2)">
-    <Real declaredType="Dimensionless" start="0.1"/>
+    <Real declaredType="Dimensionless" start="0.1" min="-10" max="1" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="C_alpha_f" valueReference="36" causality="parameter" variability="fixed" initial="exact"
     description="HSRI cornering stiffness of one front tire (the Magic Formula's B*C*D*F_z at the static load)">
-    <Real declaredType="CorneringStiffness" start="39000" min="0"/>
+    <Real declaredType="CorneringStiffness" start="39000" min="1000" max="1e6" nominal="40000"/>
   </ScalarVariable>
   <ScalarVariable name="C_alpha_r" valueReference="37" causality="parameter" variability="fixed" initial="exact"
     description="HSRI cornering stiffness of one rear tire (the Magic Formula's B*C*D*F_z at the static load)">
-    <Real declaredType="CorneringStiffness" start="34100" min="0"/>
+    <Real declaredType="CorneringStiffness" start="34100" min="1000" max="1e6" nominal="40000"/>
   </ScalarVariable>
   <ScalarVariable name="C_lambda_f" valueReference="38" causality="parameter" variability="fixed" initial="exact"
     description="HSRI longitudinal slip stiffness of one front tire (Magic Formula's B*C*D*F_z at the static load)">
-    <Real declaredType="Force" start="80000" min="0"/>
+    <Real declaredType="Force" start="80000" min="1000" max="1e6" nominal="80000"/>
   </ScalarVariable>
   <ScalarVariable name="C_lambda_r" valueReference="39" causality="parameter" variability="fixed" initial="exact"
     description="HSRI longitudinal slip stiffness of one rear tire (Magic Formula's B*C*D*F_z at the static load)">
-    <Real declaredType="Force" start="70000" min="0"/>
+    <Real declaredType="Force" start="70000" min="1000" max="1e6" nominal="80000"/>
   </ScalarVariable>
   <ScalarVariable name="r_Bx1" valueReference="40" causality="parameter" variability="fixed" initial="exact"
     description="Weighting functions, eq (28): B_alpha = r_Bx1*cos(atan(r_Bx2*lambda)); a .tir file's RBX1">
-    <Real declaredType="Dimensionless" start="13.046"/>
+    <Real declaredType="Dimensionless" start="13.046" min="0" max="100" nominal="13"/>
   </ScalarVariable>
   <ScalarVariable name="r_Bx2" valueReference="41" causality="parameter" variability="fixed" initial="exact"
     description="Weighting functions, eq (28); a .tir file's RBX2">
-    <Real declaredType="Dimensionless" start="9.718"/>
+    <Real declaredType="Dimensionless" start="9.718" min="0" max="100" nominal="10"/>
   </ScalarVariable>
   <ScalarVariable name="r_Cx1" valueReference="42" causality="parameter" variability="fixed" initial="exact"
     description="Weighting functions, eq (29): G_alpha = cos(r_Cx1*atan(B_alpha*alpha)); a .tir file's RCX1">
-    <Real declaredType="Dimensionless" start="0.9995"/>
+    <Real declaredType="Dimensionless" start="0.9995" min="0" max="2" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="r_By1" valueReference="43" causality="parameter" variability="fixed" initial="exact"
     description="Weighting functions, eq (31): B_lambda = r_By1*cos(atan(r_By2*(alpha - r_By3))); a .tir file's RBY1">
-    <Real declaredType="Dimensionless" start="10.622"/>
+    <Real declaredType="Dimensionless" start="10.622" min="0" max="100" nominal="10"/>
   </ScalarVariable>
   <ScalarVariable name="r_By2" valueReference="44" causality="parameter" variability="fixed" initial="exact"
     description="Weighting functions, eq (31); a .tir file's RBY2">
-    <Real declaredType="Dimensionless" start="7.82"/>
+    <Real declaredType="Dimensionless" start="7.82" min="0" max="100" nominal="8"/>
   </ScalarVariable>
   <ScalarVariable name="r_By3" valueReference="45" causality="parameter" variability="fixed" initial="exact"
     description="Weighting functions, eq (31): slip-angle shift (the text's B_lambda,i); a .tir file's RBY3">
-    <Real declaredType="Angle" start="0.002037"/>
+    <Real declaredType="Angle" start="0.002037" min="-0.5" max="0.5" nominal="0.002"/>
   </ScalarVariable>
   <ScalarVariable name="r_Cy1" valueReference="46" causality="parameter" variability="fixed" initial="exact"
     description="Weighting functions, eq (32): G_lambda = cos(r_Cy1*atan(B_lambda*lambda)); a .tir file's RCY1">
-    <Real declaredType="Dimensionless" start="1.0587"/>
+    <Real declaredType="Dimensionless" start="1.0587" min="0" max="2" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="v_low" valueReference="47" causality="parameter" variability="fixed" initial="exact"
     description="Low-speed threshold: below 2*v_low the slip denominators are floored smoothly at v_low + s^2/(4 v_low); above it the equations hold exactly">
-    <Real declaredType="Velocity" start="0.5" min="0"/>
+    <Real declaredType="Velocity" start="0.5" min="0" max="10" nominal="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="t_stick" valueReference="48" causality="parameter" variability="fixed" initial="exact"
     description="Relaxation time of a wheel held by brake and rolling resistance (dry friction)">
-    <Real declaredType="Time" start="0.0001"/>
+    <Real declaredType="Time" start="0.0001" min="1e-6" max="1" nominal="1e-4"/>
   </ScalarVariable>
   <ScalarVariable name="tire_model" valueReference="49" causality="parameter" variability="fixed" initial="exact"
     description="Tire model: 1 MagicFormula (eq 23), 2 HSRI (eq 24, Dugoff)">

@@ -78,111 +78,111 @@
   <ModelVariables>
   <ScalarVariable name="m" valueReference="0" causality="parameter" variability="fixed" initial="exact"
     description="Vehicle mass (Table 2)">
-    <Real declaredType="Mass" start="1200"/>
+    <Real declaredType="Mass" start="1200" min="100" max="50000" nominal="1500"/>
   </ScalarVariable>
   <ScalarVariable name="I_z" valueReference="1" causality="parameter" variability="fixed" initial="exact"
     description="Yaw moment of inertia about the CG (Table 2, the text's I)">
-    <Real declaredType="Inertia" start="2688"/>
+    <Real declaredType="Inertia" start="2688" min="10" max="1e6" nominal="2500"/>
   </ScalarVariable>
   <ScalarVariable name="l_f" valueReference="2" causality="parameter" variability="fixed" initial="exact"
     description="Distance from the CG to the front axle (Table 2)">
-    <Real declaredType="Length" start="1.4"/>
+    <Real declaredType="Length" start="1.4" min="0.1" max="10" nominal="1.5"/>
   </ScalarVariable>
   <ScalarVariable name="l_r" valueReference="3" causality="parameter" variability="fixed" initial="exact"
     description="Distance from the CG to the rear axle (Table 2)">
-    <Real declaredType="Length" start="1.6"/>
+    <Real declaredType="Length" start="1.6" min="0.1" max="10" nominal="1.5"/>
   </ScalarVariable>
   <ScalarVariable name="R_w" valueReference="4" causality="parameter" variability="fixed" initial="exact"
     description="Effective wheel radius (Table 2, the text's p)">
-    <Real declaredType="Length" start="0.33"/>
+    <Real declaredType="Length" start="0.33" min="0.1" max="2" nominal="0.33"/>
   </ScalarVariable>
   <ScalarVariable name="I_w" valueReference="5" causality="parameter" variability="fixed" initial="exact"
     description="Moment of inertia of one wheel about its spin axis (Table 2)">
-    <Real declaredType="Inertia" start="1.0"/>
+    <Real declaredType="Inertia" start="1.0" min="0.1" max="100" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="k_roll" valueReference="6" causality="parameter" variability="fixed" initial="exact"
     description="Rolling-resistance coefficient: the wheel decelerates by k_roll*F_z (Table 2, the text's k)">
-    <Real declaredType="RollingResistance" start="0.01"/>
+    <Real declaredType="RollingResistance" start="0.01" min="0" max="1" nominal="0.01"/>
   </ScalarVariable>
   <ScalarVariable name="c_air" valueReference="7" causality="parameter" variability="fixed" initial="exact"
     description="Aerodynamic drag coefficient (Table 2)">
-    <Real declaredType="Dimensionless" start="0.3"/>
+    <Real declaredType="Dimensionless" start="0.3" min="0" max="2" nominal="0.3"/>
   </ScalarVariable>
   <ScalarVariable name="rho_air" valueReference="8" causality="parameter" variability="fixed" initial="exact"
     description="Air density (Table 2)">
-    <Real declaredType="Density" start="1.2"/>
+    <Real declaredType="Density" start="1.2" min="0" max="2" nominal="1.2"/>
   </ScalarVariable>
   <ScalarVariable name="A_front" valueReference="9" causality="parameter" variability="fixed" initial="exact"
     description="Frontal area of the car (Table 2)">
-    <Real declaredType="Area" start="2.0"/>
+    <Real declaredType="Area" start="2.0" min="0" max="20" nominal="2"/>
   </ScalarVariable>
   <ScalarVariable name="g" valueReference="10" causality="parameter" variability="fixed" initial="exact"
     description="Gravitational acceleration, used for the static axle loads of eq (11)">
-    <Real declaredType="Acceleration" start="9.81"/>
+    <Real declaredType="Acceleration" start="9.81" min="0" max="30" nominal="9.81"/>
   </ScalarVariable>
   <ScalarVariable name="B_x_f" valueReference="11" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula stiffness factor, longitudinal, front axle (Table 2 c_B,x)">
-    <Real declaredType="Dimensionless" start="15"/>
+    <Real declaredType="Dimensionless" start="15" min="0.1" max="50" nominal="10"/>
   </ScalarVariable>
   <ScalarVariable name="C_x_f" valueReference="12" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula shape factor, longitudinal, front axle (Table 2 c_C,x)">
-    <Real declaredType="Dimensionless" start="1.7"/>
+    <Real declaredType="Dimensionless" start="1.7" min="0.1" max="5" nominal="1.7"/>
   </ScalarVariable>
   <ScalarVariable name="D_x_f" valueReference="13" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula peak factor (friction coefficient; multiplied by mu and F_z), longitudinal, front axle (Table 2 c_D,x)">
-    <Real declaredType="Dimensionless" start="1"/>
+    <Real declaredType="Dimensionless" start="1" min="0" max="3" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="E_x_f" valueReference="14" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula curvature factor, longitudinal, front axle (Table 2 c_E,x)">
-    <Real declaredType="Dimensionless" start="-0.5"/>
+    <Real declaredType="Dimensionless" start="-0.5" min="-10" max="1" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="B_y_f" valueReference="15" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula stiffness factor, lateral, front axle (Table 2 c_B,y)">
-    <Real declaredType="Dimensionless" start="6.9"/>
+    <Real declaredType="Dimensionless" start="6.9" min="0.1" max="50" nominal="10"/>
   </ScalarVariable>
   <ScalarVariable name="C_y_f" valueReference="16" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula shape factor, lateral, front axle (Table 2 c_C,y)">
-    <Real declaredType="Dimensionless" start="1.8"/>
+    <Real declaredType="Dimensionless" start="1.8" min="0.1" max="5" nominal="1.7"/>
   </ScalarVariable>
   <ScalarVariable name="D_y_f" valueReference="17" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula peak factor (friction coefficient; multiplied by mu and F_z), lateral, front axle (Table 2 c_D,y)">
-    <Real declaredType="Dimensionless" start="1"/>
+    <Real declaredType="Dimensionless" start="1" min="0" max="3" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="E_y_f" valueReference="18" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula curvature factor, lateral, front axle (Table 2 c_E,y)">
-    <Real declaredType="Dimensionless" start="0.1"/>
+    <Real declaredType="Dimensionless" start="0.1" min="-10" max="1" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="B_x_r" valueReference="19" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula stiffness factor, longitudinal, rear axle (Table 2 c_B,x)">
-    <Real declaredType="Dimensionless" start="15"/>
+    <Real declaredType="Dimensionless" start="15" min="0.1" max="50" nominal="10"/>
   </ScalarVariable>
   <ScalarVariable name="C_x_r" valueReference="20" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula shape factor, longitudinal, rear axle (Table 2 c_C,x)">
-    <Real declaredType="Dimensionless" start="1.7"/>
+    <Real declaredType="Dimensionless" start="1.7" min="0.1" max="5" nominal="1.7"/>
   </ScalarVariable>
   <ScalarVariable name="D_x_r" valueReference="21" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula peak factor (friction coefficient; multiplied by mu and F_z), longitudinal, rear axle (Table 2 c_D,x)">
-    <Real declaredType="Dimensionless" start="1"/>
+    <Real declaredType="Dimensionless" start="1" min="0" max="3" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="E_x_r" valueReference="22" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula curvature factor, longitudinal, rear axle (Table 2 c_E,x)">
-    <Real declaredType="Dimensionless" start="-0.5"/>
+    <Real declaredType="Dimensionless" start="-0.5" min="-10" max="1" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="B_y_r" valueReference="23" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula stiffness factor, lateral, rear axle (Table 2 c_B,y)">
-    <Real declaredType="Dimensionless" start="6.9"/>
+    <Real declaredType="Dimensionless" start="6.9" min="0.1" max="50" nominal="10"/>
   </ScalarVariable>
   <ScalarVariable name="C_y_r" valueReference="24" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula shape factor, lateral, rear axle (Table 2 c_C,y)">
-    <Real declaredType="Dimensionless" start="1.8"/>
+    <Real declaredType="Dimensionless" start="1.8" min="0.1" max="5" nominal="1.7"/>
   </ScalarVariable>
   <ScalarVariable name="D_y_r" valueReference="25" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula peak factor (friction coefficient; multiplied by mu and F_z), lateral, rear axle (Table 2 c_D,y)">
-    <Real declaredType="Dimensionless" start="1"/>
+    <Real declaredType="Dimensionless" start="1" min="0" max="3" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="E_y_r" valueReference="26" causality="parameter" variability="fixed" initial="exact"
     description="Magic Formula curvature factor, lateral, rear axle (Table 2 c_E,y)">
-    <Real declaredType="Dimensionless" start="0.1"/>
+    <Real declaredType="Dimensionless" start="0.1" min="-10" max="1" nominal="1"/>
   </ScalarVariable>
   <ScalarVariable name="delta_f" valueReference="27" causality="input" variability="continuous"
     description="Road-wheel steering angle of the front axle, positive to the left">
@@ -294,11 +294,11 @@
   </ScalarVariable>
   <ScalarVariable name="v_low" valueReference="54" causality="parameter" variability="fixed" initial="exact"
     description="Low-speed threshold: below 2*v_low the slip denominators |v_xw| and max(|omega R_w|, |v_xw|) are floored smoothly at v_low + s^2/(4 v_low); above it the seed equations hold exactly">
-    <Real declaredType="Velocity" start="0.5" min="0"/>
+    <Real declaredType="Velocity" start="0.5" min="0" max="10" nominal="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="t_stick" valueReference="55" causality="parameter" variability="fixed" initial="exact"
     description="Relaxation time of a wheel held by brake and rolling resistance (dry friction): a held wheel's residual speed decays as exp(-t/t_stick)">
-    <Real declaredType="Time" start="1e-4"/>
+    <Real declaredType="Time" start="1e-4" min="1e-6" max="1" nominal="1e-4"/>
   </ScalarVariable>
   <ScalarVariable name="der(v_x)" valueReference="56" causality="local" variability="continuous" initial="calculated"
     description="Time derivative of the continuous state v_x (body-frame longitudinal velocity)">

@@ -466,40 +466,6 @@ fn calculated_states_in_initialization_mode_follow_the_start_values() {
 }
 
 #[test]
-fn a_state_serializes_after_a_refused_non_finite_output_was_left_behind() {
-    // A speed of 1e200 m/s (model exchange: states are set directly) makes the drag
-    // overflow: the read of a_x is refused. With the states set back, every output is
-    // finite again once computed; the stale infinity left in the value array is no part
-    // of the state and must not block its serialization.
-    let host = Host::new();
-    let c = me_ready(&host, &[(vr::DELTA_F, 0.05)]);
-    let mut x = [0.0; 8];
-    assert_eq!(unsafe { fmi2GetContinuousStates(c, x.as_mut_ptr(), 8) }, 0);
-    let mut huge = x;
-    huge[0] = 1e200;
-    assert_eq!(unsafe { fmi2SetContinuousStates(c, huge.as_ptr(), 8) }, 0);
-    let mut f = 0.0;
-    assert_eq!(unsafe { fmi2GetReal(c, &vr::A_X, 1, &mut f) }, 3, "a non-finite output is refused");
-    assert_eq!(unsafe { fmi2SetContinuousStates(c, x.as_ptr(), 8) }, 0);
-    let mut s: Fmi2FmuState = ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(c, &mut s) }, 0);
-    let mut n = 0usize;
-    assert_eq!(unsafe { fmi2SerializedFMUstateSize(c, s, &mut n) }, 0, "{}", host.last());
-    let mut bytes = vec![0 as c_char; n];
-    assert_eq!(unsafe { fmi2SerializeFMUstate(c, s, bytes.as_mut_ptr(), n) }, 0, "{}", host.last());
-    // The restored state reads the same, finite outputs as the original.
-    let (fy, ay) = (get(c, vr::F_Y_F), get(c, vr::A_Y));
-    assert!(fy.is_finite() && ay.is_finite());
-    let mut s2: Fmi2FmuState = ptr::null_mut();
-    assert_eq!(unsafe { fmi2DeSerializeFMUstate(c, bytes.as_ptr(), n, &mut s2) }, 0, "{}", host.last());
-    assert_eq!(unsafe { fmi2SetFMUstate(c, s2) }, 0, "{}", host.last());
-    assert_eq!((get(c, vr::F_Y_F), get(c, vr::A_Y)), (fy, ay));
-    unsafe { fmi2FreeFMUstate(c, &mut s) };
-    unsafe { fmi2FreeFMUstate(c, &mut s2) };
-    unsafe { fmi2FreeInstance(c) };
-}
-
-#[test]
 fn communication_points_the_time_axis_cannot_hold_are_refused() {
     // A long step may not skip a gap to the FMU's time (0.9 s here, which a slack
     // growing with h once let through), and at t = 1e13 s the time axis resolves 10 ms
@@ -539,18 +505,32 @@ fn an_input_derivative_set_in_initialization_mode_ramps_the_input() {
 }
 
 #[test]
-fn non_finite_derivatives_are_an_error_that_writes_nothing() {
+fn model_exchange_states_outside_their_ranges_are_refused_and_change_nothing() {
+    // 1e200 m/s once made the drag (~v^2) overflow, and a non-finite output or derivative
+    // was refused only when read. The state's declared ranges refuse it when set, as
+    // fmi2SetReal, initialization and a state blob do, so the overflow cannot arise.
     let host = Host::new();
-    let c = me_ready(&host, &[]);
+    let c = me_ready(&host, &[(vr::DELTA_F, 0.05)]);
     let mut x = [0.0; 8];
     assert_eq!(unsafe { fmi2GetContinuousStates(c, x.as_mut_ptr(), 8) }, 0);
-    // 1e200 m/s: the drag, ~v^2, overflows.
-    x[0] = 1e200;
-    assert_eq!(unsafe { fmi2SetContinuousStates(c, x.as_ptr(), 8) }, 0);
-    let mut dx = [7.0; 8];
-    assert_eq!(unsafe { fmi2GetDerivatives(c, dx.as_mut_ptr(), 8) }, 3);
-    assert!(host.last().contains("not finite"), "{}", host.last());
-    assert_eq!(dx, [7.0; 8], "derivatives are written only on success");
+    let mut dx0 = [0.0; 8];
+    assert_eq!(unsafe { fmi2GetDerivatives(c, dx0.as_mut_ptr(), 8) }, 0);
+    for (k, bad) in [(0, 1e200), (1, -151.0), (2, 20.5), (3, 1.0e4 + 1.0)] {
+        let mut huge = x;
+        huge[k] = bad;
+        assert_eq!(unsafe { fmi2SetContinuousStates(c, huge.as_ptr(), 8) }, 3, "state {k} = {bad}");
+        assert!(host.last().contains("nothing was set") && host.last().contains("its m"), "{}", host.last());
+        let mut back = [f64::NAN; 8];
+        assert_eq!(unsafe { fmi2GetContinuousStates(c, back.as_mut_ptr(), 8) }, 0);
+        assert_eq!(back, x);
+        let mut dx = [7.0; 8];
+        assert_eq!(unsafe { fmi2GetDerivatives(c, dx.as_mut_ptr(), 8) }, 0);
+        assert_eq!(dx, dx0);
+    }
+    // At the bounds they are taken.
+    let mut edge = x;
+    edge[0] = 150.0;
+    assert_eq!(unsafe { fmi2SetContinuousStates(c, edge.as_ptr(), 8) }, 0, "{}", host.last());
     unsafe { fmi2FreeInstance(c) };
 }
 
@@ -577,11 +557,12 @@ fn a_ramp_that_would_leave_an_input_s_range_is_refused_and_loses_nothing() {
 }
 
 #[test]
-fn start_values_that_overflow_the_model_fail_exit_initialization_and_can_be_corrected() {
-    // v = 1e200 m/s is outside the declared speed range: refused when set. At 150 m/s
-    // a mass of 1e-306 kg is a valid parameter, but the drag's deceleration F/m overflows: refused at
-    // fmi2ExitInitializationMode with a non-finite variable named, still in
-    // initialization mode, so that a corrected value can be set and accepted.
+fn values_that_would_overflow_the_model_are_refused_and_can_be_corrected() {
+    // A start speed of 1e200 m/s or a mass of 1e-306 kg once made the drag's deceleration
+    // overflow at the initial state. The declared ranges refuse them: the speed when set,
+    // the mass (a parameter, checked with the model's own checks) at
+    // fmi2ExitInitializationMode, named with its range, still in initialization mode, so
+    // that a corrected value can be set and accepted.
     let host = Host::new();
     let c = host.instantiate(&guid());
     let huge = 1e200;
@@ -591,7 +572,7 @@ fn start_values_that_overflow_the_model_fail_exit_initialization_and_can_be_corr
     set(c, vr::M, 1e-306);
     assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
     assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 3);
-    assert!(host.last().contains("cannot be evaluated") && host.last().contains("inf"), "{}", host.last());
+    assert!(host.last().contains("parameter m = 1e-306 is outside its range [100, 50000]"), "{}", host.last());
     set(c, vr::M, 1200.0);
     assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0, "{}", host.last());
     step(c, 0.0);

@@ -189,7 +189,11 @@ impl Instance {
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> FmiResult {
         if categories.is_empty() {
-            self.log_enabled.iter_mut().for_each(|e| *e = on);
+            // Off for all categories is what fmi2Instantiate's loggingOn = fmi2False sets:
+            // errors are still reported, or a refused call would go unexplained.
+            for (e, c) in self.log_enabled.iter_mut().zip(self.info.log_categories) {
+                *e = on || matches!(*c, "logStatusError" | "logStatusFatal");
+            }
             return Ok(());
         }
         let mut idx = Vec::with_capacity(categories.len());
@@ -567,6 +571,10 @@ impl Instance {
             let name = self.info.variables[self.model.state_indices()[i]].name;
             return self.error(&format!("{}: state {i} ({name}) = {} is not finite; nothing was set", f.name(), x[i]));
         }
+        // The ranges every other way in checks (fmi2SetReal, initialization, a state blob).
+        if let Some(what) = state_out_of_range(self.info.variables, self.model.state_indices(), x) {
+            return self.error(&format!("{}: {what}; nothing was set", f.name()));
+        }
         self.model.set_states(x);
         for (&i, &v) in self.model.state_indices().iter().zip(x) {
             self.values[i] = v;
@@ -793,7 +801,9 @@ impl Instance {
         for &vr in unknowns {
             u_idx.push(self.lookup(f, BaseType::Real, vr)?);
         }
-        self.refresh_state()?;
+        // No refresh of the cached outputs first: both paths compute from the states (or,
+        // in initialization mode, from the start values) themselves, and a refused call
+        // must leave even the cache as it was.
         let mut tmp = vec![0.0; unknowns.len()];
         let result = if init {
             self.model.initial_directional_derivative(&self.values, &k_idx, dv, &u_idx, &mut tmp)

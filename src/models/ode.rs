@@ -175,6 +175,18 @@ pub fn step_budget(h: f64) -> u64 {
     STEP_BUDGET_BASE + (STEP_BUDGET_PER_SECOND as f64 * h.clamp(0.0, MAX_COMMUNICATION_STEP)).ceil() as u64
 }
 
+/// The largest work counter a state may carry: 2^53 steps are centuries of CPU, so a
+/// larger one is corrupt, and the counters' additions can never overflow.
+const MAX_COUNTER: u64 = 1 << 53;
+
+fn read_counter(r: &mut Reader, what: &str) -> Result<u64, String> {
+    let v = r.u64(what)?;
+    if v > MAX_COUNTER {
+        return Err(format!("{what} = {v} exceeds {MAX_COUNTER}, more work than any run does"));
+    }
+    Ok(v)
+}
+
 /// An integrator's work counters, in the serialized FMU state.
 fn write_stats(w: &mut Writer, s: &Stats) {
     for c in [s.steps, s.rejected, s.rhs_evals, s.jac_evals, s.lu, s.time_derivative_evals] {
@@ -185,7 +197,7 @@ fn write_stats(w: &mut Writer, s: &Stats) {
 fn read_stats(r: &mut Reader, whose: &str) -> Result<Stats, String> {
     let mut c = [0u64; 6];
     for (i, v) in c.iter_mut().enumerate() {
-        *v = r.u64(&format!("{whose} counter {i}"))?;
+        *v = read_counter(r, &format!("{whose} counter {i}"))?;
     }
     Ok(Stats { steps: c[0], rejected: c[1], rhs_evals: c[2], jac_evals: c[3], lu: c[4], time_derivative_evals: c[5], fallbacks: 0 })
 }
@@ -512,7 +524,7 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
             return Err(format!("exponential integrator's proposed step sizes {eh}, {eh_first} are negative"));
         }
         let estats = read_stats(r, "exponential integrator")?;
-        let fallbacks = r.u64("fallbacks")?;
+        let fallbacks = read_counter(r, "fallbacks")?;
         let rest_left = r.u64("exponential integrator's rest")?;
         let backoff = r.u64("exponential integrator's backoff")?;
         if rest_left > EXPONENTIAL_MAX_BACKOFF || backoff > EXPONENTIAL_MAX_BACKOFF {
