@@ -362,7 +362,7 @@
   </ScalarVariable>
   <ScalarVariable name="v" valueReference="67" causality="output" variability="continuous" initial="exact"
     description="Speed of the vehicle-frame origin O (on the ground below the CG), sqrt(v_x^2+v_y^2); its start value sets the initial speed">
-    <Real declaredType="Velocity" min="-150" max="150" start="20"/>
+    <Real declaredType="Velocity" min="-250" max="250" start="20"/>
   </ScalarVariable>
   <ScalarVariable name="beta" valueReference="68" causality="output" variability="continuous" initial="exact"
     description="Side-slip angle atan2(v_y, v_x); its start value sets the initial side-slip">

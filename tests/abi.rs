@@ -567,7 +567,7 @@ fn values_that_would_overflow_the_model_are_refused_and_can_be_corrected() {
     let c = host.instantiate(&guid());
     let huge = 1e200;
     assert_eq!(unsafe { fmi2SetReal(c, &vr::V, 1, &huge) }, 3);
-    assert!(host.last().contains("v = 1e200 is above its maximum 150"), "{}", host.last());
+    assert!(host.last().contains("v = 1e200 is above its maximum 250"), "{}", host.last());
     set(c, vr::V, 150.0);
     set(c, vr::M, 1e-306);
     assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
@@ -594,5 +594,22 @@ fn inputs_outside_a_road_vehicle_s_range_are_refused() {
     set(c, vr::DELTA_F, -std::f64::consts::FRAC_PI_2);
     set(c, vr::MU, 3.0);
     step(c, 0.0);
+    unsafe { fmi2FreeInstance(c) };
+}
+
+#[test]
+fn subnormal_values_are_taken_as_zero() {
+    // mu = 5e-324 (in mu's range [0, 3]) made 1/(mu F_z) overflow: a_x was NaN and
+    // initialization refused. No physical quantity is that small: it is taken as 0.
+    let host = Host::new();
+    let c = host.instantiate(&guid());
+    set(c, vr::MU, 5e-324);
+    set(c, vr::DELTA_F, -1e-310);
+    assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
+    assert_eq!(get(c, vr::MU), 0.0);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0, "{}", host.last());
+    assert_eq!((get(c, vr::MU), get(c, vr::DELTA_F)), (0.0, 0.0));
+    step(c, 0.0);
+    assert!(get(c, vr::A_X).is_finite());
     unsafe { fmi2FreeInstance(c) };
 }

@@ -223,29 +223,6 @@ fn model_exchange_state_restores_states_time_and_mode() {
 }
 
 #[test]
-fn a_state_with_a_non_finite_value_is_refused_at_serialization() {
-    // An absurd but finite speed set through model exchange overflows the drag: the
-    // outputs are infinite. Deserialization would refuse such a blob, so serialization
-    // refuses it first, naming the variable; the instance stays usable.
-    let host = Host::new();
-    let c = host.ready(ME, &[], None);
-    let x = [1e200, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-    assert_eq!(unsafe { fmi2SetContinuousStates(c, x.as_ptr(), 8) }, 0);
-    let mut r = 0.0;
-    let _ = unsafe { fmi2GetReal(c, &vr::A_X, 1, &mut r) };
-    let mut s: Fmi2FmuState = std::ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(c, &mut s) }, 0, "{}", host.last());
-    let mut n = 0usize;
-    assert_eq!(unsafe { fmi2SerializedFMUstateSize(c, s, &mut n) }, 3);
-    assert!(host.last().contains("cannot be serialized"), "{}", host.last());
-    let ok = [20.0, 0.0, 0.0, 60.0, 60.0, 0.0, 0.0, 0.0];
-    assert_eq!(unsafe { fmi2SetContinuousStates(c, ok.as_ptr(), 8) }, 0);
-    assert_eq!(unsafe { fmi2GetReal(c, &vr::A_X, 1, &mut r) }, 0, "{}", host.last());
-    assert_eq!(unsafe { fmi2FreeFMUstate(c, &mut s) }, 0);
-    unsafe { fmi2FreeInstance(c) };
-}
-
-#[test]
 fn a_resealed_blob_with_values_initialization_refuses_is_refused() {
     // The mass edited to -5 kg in a serialized state past initialization, with the
     // checksum recomputed: deserialization runs fmi2ExitInitializationMode's checks and

@@ -277,19 +277,31 @@ impl Instance {
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
         let f = "fmi2ExitInitializationMode";
         self.check_values(f, &self.values, true)?;
-        if let Err(e) = self.model.initialize(&mut self.values) {
+        // On copies, committed only when everything holds: a refused call changes nothing.
+        let (mut values, mut model) = (self.values.clone(), self.model.clone_box());
+        if let Err(e) = model.initialize(&mut values) {
             return self.error(&format!("{f}: {e}"));
         }
-        // Valid values can still make the model's evaluation overflow (a start speed of
-        // 1e200 m/s, a mass of 1e-300 kg): refused here, where the parameters and start
-        // values can still be changed, not at the first get or step.
-        if let Some((v, val)) = self.info.variables.iter().zip(&self.values).find(|(_, x)| !x.is_finite()) {
-            self.outputs_stale = true;
+        // Values within their ranges should always give a finite model; this is the last
+        // guard, here, where the parameters and start values can still be changed, not at
+        // the first get or step.
+        if let Some((v, val)) = self.info.variables.iter().zip(&values).find(|(_, x)| !x.is_finite()) {
             return self.error(&format!(
                 "{f}: {} = {val} at the initial state: the parameters and start values give a model that cannot be evaluated",
                 v.name
             ));
         }
+        // The initial state itself within the states' ranges (v = 150 m/s at beta = 0.9
+        // rad is in v's range but not the lateral speed's).
+        let indices = model.state_indices();
+        let mut x = [0.0; 64];
+        let x = x.get_mut(..indices.len()).expect("no model has more than 64 states");
+        model.states(x);
+        if let Some(what) = state_out_of_range(self.info.variables, indices, x) {
+            return self.error(&format!("{f}: the initial state's {what}"));
+        }
+        self.values = values;
+        self.model = model;
         self.outputs_stale = false;
         self.state = match self.fmu_type {
             FmuType::CoSimulation => State::StepComplete,
@@ -429,7 +441,9 @@ impl Instance {
         }
         for (&vr, &val) in vrs.iter().zip(vals) {
             let i = self.lookup(f, base, vr)?;
-            self.values[i] = val;
+            // A subnormal number (below 2.2e-308 in magnitude) is taken as 0: no physical
+            // quantity is that small, and its reciprocal overflows (mu = 1e-310 gave NaN).
+            self.values[i] = if val.abs() < f64::MIN_POSITIVE { 0.0 } else { val };
             // A new input value starts a new hold: a ramp set at an earlier communication
             // point by fmi2SetRealInputDerivatives ends here, until a derivative is set
             // again; one set at this point (before this value) stays.
@@ -558,6 +572,12 @@ impl Instance {
     pub fn set_time(&mut self, t: f64) -> FmiResult {
         if !t.is_finite() {
             return self.error(&format!("fmi2SetTime: time = {t} is not finite"));
+        }
+        // FMI 2.0 (3.2.1): fmi2SetTime past the stopTime of fmi2SetupExperiment is an error.
+        if let Some(stop) = self.stop_time {
+            if t > stop + 1e-9 * stop.abs().max(1.0) {
+                return self.error(&format!("fmi2SetTime: time = {} passes the stopTime {} of fmi2SetupExperiment", Num(t), Num(stop)));
+            }
         }
         // The model is autonomous: time changes no value.
         self.time = t;
@@ -734,6 +754,18 @@ impl Instance {
     pub fn deserialize_fmu_state(&self, bytes: &[u8]) -> FmiResult<FmuState> {
         let f = "fmi2DeSerializeFMUstate";
         let s = FmuState::deserialize(bytes, self.info, self.fmu_type).or_else(|e| self.error(&format!("{f}: rejected {} bytes: {e}", bytes.len())))?;
+        // Only the states an instance of this interface is ever in: fmi2DoStep is
+        // synchronous and a failed call keeps the state, so stepInProgress, stepFailed,
+        // stepCanceled and error never occur, and the other interface's states not at all.
+        let possible: &[State] = match self.fmu_type {
+            FmuType::CoSimulation => &[State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated],
+            FmuType::ModelExchange => {
+                &[State::Instantiated, State::InitializationMode, State::EventMode, State::ContinuousTimeMode, State::Terminated]
+            }
+        };
+        if !possible.contains(&s.state) {
+            return self.error(&format!("{f}: the state's call-sequence state {} is not one a {:?} instance is ever in", s.state.name(), self.fmu_type));
+        }
         // A state past initialization carries values that fmi2ExitInitializationMode
         // accepted: the same checks, so that an edited or corrupted blob with a valid
         // checksum cannot bring in what initialization would have refused.

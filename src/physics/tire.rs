@@ -227,6 +227,11 @@ impl Hsri {
     /// `F_x / (C_l l)` and `F_y / (C_a tan a)` (equal, since both share `f/(1+l)`).
     #[inline]
     fn factors<T: Real>(&self, lambda: T, tan_alpha: T, mu_fz: T) -> (T, T) {
+        // No grip (mu F_z below the smallest normal number, where its products underflow):
+        // no force.
+        if !(mu_fz.re() >= f64::MIN_POSITIVE) {
+            return (c(0.0), c(0.0));
+        }
         let sx = lambda * self.c_lambda;
         let sy = tan_alpha * self.c_alpha;
         let s2 = sx * sx + sy * sy;
@@ -408,7 +413,9 @@ pub fn combined_forces<T: Real>(
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn ellipse_scaling<T: Real>(fx: T, fx_l: T, dx: f64, fy: T, fy_a: T, dy: f64, lambda: T, alpha: T, mu_fz: T) -> (T, T) {
-    if mu_fz.re() <= 0.0 {
+    // Below the smallest normal number 1/mu_fz overflows (0 * inf at zero slip); the
+    // forces, proportional to mu_fz, are zero to f64's resolution there anyway.
+    if !(mu_fz.re() >= f64::MIN_POSITIVE) {
         return (c(0.0), c(0.0));
     }
     let inv = mu_fz.recip();

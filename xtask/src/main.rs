@@ -19,6 +19,7 @@
 mod description;
 
 mod fmu;
+mod fuzz;
 mod html;
 mod models;
 mod pipeline;
@@ -43,6 +44,9 @@ tasks:
   readme [--check]       regenerate the variable tables in README.md (--check: only compare)
   test [-- PYTEST_ARGS]  run every test: setup, cargo check --all-targets, cargo test --workspace,
                          the FMUs of every platform, then pytest
+  fuzz [--seed N] [--calls M]
+                         the C-ABI fuzzer (tests/fuzz_abi.rs) in release mode, M calls (default
+                         2000000) from seed N (default random, printed for replay)
 ";
 
 /// A failure of a task: the message to print and the exit code to leave with.
@@ -150,6 +154,7 @@ fn main() -> ExitCode {
             let rest = rest.strip_prefix(&["--".to_string()]).unwrap_or(rest);
             pipeline::test(&root, rest)
         }
+        Some("fuzz") => fuzz::fuzz(&root, &args[1..]),
         Some("help" | "-h" | "--help") | None => {
             print!("{HELP}");
             Ok(())
