@@ -33,11 +33,8 @@ fn generate(md: &Checked, xml_path: &Path) -> String {
     writeln!(s, "pub const HAS_MODEL_EXCHANGE: bool = {};", me.is_some()).unwrap();
     let tol = raw.default_experiment.as_ref().and_then(|d| d.tolerance);
     writeln!(s, "pub const DEFAULT_TOLERANCE: Option<f64> = {};", opt(tol)).unwrap();
-    let cats: Vec<String> = raw
-        .log_categories
-        .iter()
-        .flat_map(|c| c.categories.iter().map(|c| format!("{:?}", c.name)))
-        .collect();
+    let cats: Vec<String> =
+        raw.log_categories.iter().flat_map(|c| c.categories.iter().map(|c| format!("{:?}", c.name))).collect();
     writeln!(s, "pub const LOG_CATEGORIES: &[&str] = &[{}];", cats.join(", ")).unwrap();
     writeln!(s, "pub const MODEL_DESCRIPTION_XML: &str = include_str!({:?});", xml_path.display().to_string()).unwrap();
     writeln!(s, "pub static VARIABLES: [VarInfo; {}] = [", md.variables.len()).unwrap();

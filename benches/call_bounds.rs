@@ -49,14 +49,27 @@ fn time_step(what: &str, c: Fmi2Component, t: f64, h: f64) {
     let (s0, t0) = (steps(c), cpu_seconds());
     let status = unsafe { fmi2DoStep(c, t, h, 1) };
     let ms = (cpu_seconds() - t0) * 1e3;
-    println!("{what:<58} h = {h:>8.0e} s: status {status}, {:>7} steps (budget {:>7}), {ms:>8.2} ms", steps(c) - s0, step_budget(h));
+    println!(
+        "{what:<58} h = {h:>8.0e} s: status {status}, {:>7} steps (budget {:>7}), {ms:>8.2} ms",
+        steps(c) - s0,
+        step_budget(h)
+    );
 }
 
 fn main() {
     let logger: Fmi2CallbackLogger = unsafe {
-        std::mem::transmute::<unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String), Fmi2CallbackLogger>(quiet)
+        std::mem::transmute::<
+            unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String),
+            Fmi2CallbackLogger,
+        >(quiet)
     };
-    let cb = Fmi2CallbackFunctions { logger: Some(logger), allocate_memory: None, free_memory: None, step_finished: None, component_environment: std::ptr::null_mut() };
+    let cb = Fmi2CallbackFunctions {
+        logger: Some(logger),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    };
     // DoubleTrack after 3.56 s of a 0.04 rad, 0.7 Hz sine steer.
     let sine = || {
         let c = ready(&cb, dt::GUID, &[]);

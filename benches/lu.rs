@@ -119,7 +119,10 @@ where
     }
     let per = 1e9 / (inner * SET) as f64;
     let (na, ours) = (median(t_na) * per, median(t_ours) * per);
-    println!("N = {N:2}: nalgebra lu + 6 solves {na:7.1} ns   Lu::factor + 6 solves {ours:7.1} ns   ratio {:.2}", na / ours);
+    println!(
+        "N = {N:2}: nalgebra lu + 6 solves {na:7.1} ns   Lu::factor + 6 solves {ours:7.1} ns   ratio {:.2}",
+        na / ours
+    );
 }
 
 fn main() {

@@ -40,7 +40,12 @@ fn run<const N: usize>(sys: &impl OdeSystem<N>, y: &SVector<f64, N>, jac: bool, 
     acc
 }
 
-fn bench<M: OdeModel<N, NU>, const N: usize, const NU: usize>(values: &[f64], omega: std::ops::Range<usize>, jac: bool, calls: u64) -> f64 {
+fn bench<M: OdeModel<N, NU>, const N: usize, const NU: usize>(
+    values: &[f64],
+    omega: std::ops::Range<usize>,
+    jac: bool,
+    calls: u64,
+) -> f64 {
     let model = M::from_values(values);
     model.validate(values).unwrap();
     let mut x = model.initial_state(|i| values[i]);
@@ -62,14 +67,26 @@ fn one(model: &str, kind: &str, calls: u64) -> f64 {
     match model {
         "st" => {
             use stm::md::{idx, VARIABLES};
-            let v = values(&VARIABLES, &[(idx::V, 20.0), (idx::BETA, 0.01), (idx::R, 0.1), (idx::PSI, 0.3), (idx::DELTA_F, 0.02)]);
+            let v = values(
+                &VARIABLES,
+                &[(idx::V, 20.0), (idx::BETA, 0.01), (idx::R, 0.1), (idx::PSI, 0.3), (idx::DELTA_F, 0.02)],
+            );
             bench::<SingleTrack, 8, 7>(&v, 3..5, jac, calls)
         }
         "dt" => {
             use dtm::md::{idx, VARIABLES};
             let v = values(
                 &VARIABLES,
-                &[(idx::V, 20.0), (idx::BETA, 0.01), (idx::R, 0.1), (idx::PSI, 0.3), (idx::PHI, 0.01), (idx::THETA, -0.002), (idx::DELTA_FL, 0.02), (idx::DELTA_FR, 0.02)],
+                &[
+                    (idx::V, 20.0),
+                    (idx::BETA, 0.01),
+                    (idx::R, 0.1),
+                    (idx::PSI, 0.3),
+                    (idx::PHI, 0.01),
+                    (idx::THETA, -0.002),
+                    (idx::DELTA_FL, 0.02),
+                    (idx::DELTA_FR, 0.02),
+                ],
             );
             bench::<DoubleTrack, 14, 16>(&v, 7..11, jac, calls)
         }

@@ -40,7 +40,14 @@ fn steer(t: f64) -> f64 {
 /// at the FMU's default tolerance or at `tolerance`, reading `r_vr` and every value
 /// reference of `read` after each step; returns the final yaw rate (value reference
 /// `r_vr`) and the integrator's work.
-fn fmu_run(cb: &Fmi2CallbackFunctions, guid: &CString, steer_vrs: &[u32], r_vr: u32, read: &[u32], tolerance: Option<f64>) -> (f64, Stats) {
+fn fmu_run(
+    cb: &Fmi2CallbackFunctions,
+    guid: &CString,
+    steer_vrs: &[u32],
+    r_vr: u32,
+    read: &[u32],
+    tolerance: Option<f64>,
+) -> (f64, Stats) {
     let c = unsafe { fmi2Instantiate(c"bench".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), cb, 0, 0) };
     unsafe { fmi2SetupExperiment(c, tolerance.is_some() as i32, tolerance.unwrap_or(0.0), 0.0, 0, 0.0) };
     unsafe { fmi2EnterInitializationMode(c) };
@@ -90,19 +97,34 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() {
     let logger: Fmi2CallbackLogger = unsafe {
-        std::mem::transmute::<unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String), Fmi2CallbackLogger>(quiet)
+        std::mem::transmute::<
+            unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String),
+            Fmi2CallbackLogger,
+        >(quiet)
     };
-    let cb = Fmi2CallbackFunctions { logger: Some(logger), allocate_memory: None, free_memory: None, step_finished: None, component_environment: std::ptr::null_mut() };
+    let cb = Fmi2CallbackFunctions {
+        logger: Some(logger),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    };
     let guid = CString::new(md::GUID).unwrap();
     if std::env::args().any(|a| a == "once-double") {
         let guid_dt = CString::new(dt::GUID).unwrap();
         let (r, s) = fmu_run(&cb, &guid_dt, &[dt::vr::DELTA_FL, dt::vr::DELTA_FR], dt::vr::R, &[], None);
-        println!("DoubleTrack.fmu, default tolerance: final r = {r:.9}; {} steps, {} rejected, {} RHS, {} Jacobians", s.steps, s.rejected, s.rhs_evals, s.jac_evals);
+        println!(
+            "DoubleTrack.fmu, default tolerance: final r = {r:.9}; {} steps, {} rejected, {} RHS, {} Jacobians",
+            s.steps, s.rejected, s.rhs_evals, s.jac_evals
+        );
         return;
     }
     if std::env::args().any(|a| a == "once") {
         let (r, s) = fmu_run(&cb, &guid, &[vr::DELTA_F], vr::R, &[], None);
-        println!("SingleTrack.fmu, default tolerance: final r = {r:.9}; {} steps, {} rejected, {} RHS, {} Jacobians", s.steps, s.rejected, s.rhs_evals, s.jac_evals);
+        println!(
+            "SingleTrack.fmu, default tolerance: final r = {r:.9}; {} steps, {} rejected, {} RHS, {} Jacobians",
+            s.steps, s.rejected, s.rhs_evals, s.jac_evals
+        );
         return;
     }
     let guid_dt = CString::new(dt::GUID).unwrap();

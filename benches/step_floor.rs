@@ -26,10 +26,10 @@
 //! Run: `cargo bench --bench step_floor`.
 
 use nalgebra::{SMatrix, SVector};
+use num_dual::Dual64;
 use vehicle_fmu::integrator::{Etdrk4, OdeSystem, Rodas4};
 use vehicle_fmu::models::ode::OdeModel;
 use vehicle_fmu::models::single_track::{SingleTrack, System, NOMINALS, RTOL_WEIGHTS};
-use num_dual::Dual64;
 use vehicle_fmu::physics::single_track::{self as st, initial_state, s, Inputs, Params, N, NU};
 
 fn cpu_seconds() -> f64 {
@@ -72,38 +72,65 @@ fn manoeuvres() -> Vec<Manoeuvre> {
             name: "brake_in_turn",
             t_end: 3.0,
             v0: 20.0,
-            u: |t| Inputs { tau_brake_f: step(t, 1.0, 0.0, 1200.0), tau_brake_r: step(t, 1.0, 0.0, 800.0), ..held(2.0 * DEG) },
+            u: |t| Inputs {
+                tau_brake_f: step(t, 1.0, 0.0, 1200.0),
+                tau_brake_r: step(t, 1.0, 0.0, 800.0),
+                ..held(2.0 * DEG)
+            },
         },
-        Manoeuvre { name: "rear_drive_accel", t_end: 4.0, v0: 10.0, u: |t| Inputs { tau_drive_r: step(t, 0.5, 0.0, 1000.0), ..held(1.0 * DEG) } },
+        Manoeuvre {
+            name: "rear_drive_accel",
+            t_end: 4.0,
+            v0: 10.0,
+            u: |t| Inputs { tau_drive_r: step(t, 0.5, 0.0, 1000.0), ..held(1.0 * DEG) },
+        },
         Manoeuvre {
             name: "rear_steer",
             t_end: 4.0,
             v0: 20.0,
-            u: |t| Inputs { delta_r: step(t, 0.5, 0.0, -DEG) + step(t, 2.5, 0.0, 2.0 * DEG), ..held(step(t, 0.5, 0.0, 2.0 * DEG)) },
+            u: |t| Inputs {
+                delta_r: step(t, 0.5, 0.0, -DEG) + step(t, 2.5, 0.0, 2.0 * DEG),
+                ..held(step(t, 0.5, 0.0, 2.0 * DEG))
+            },
         },
-        Manoeuvre { name: "mu_drop", t_end: 3.0, v0: 20.0, u: |t| Inputs { mu: step(t, 1.0, 1.0, 0.5), ..held(3.0 * DEG) } },
+        Manoeuvre {
+            name: "mu_drop",
+            t_end: 3.0,
+            v0: 20.0,
+            u: |t| Inputs { mu: step(t, 1.0, 1.0, 0.5), ..held(3.0 * DEG) },
+        },
         Manoeuvre { name: "bench 10 s sine", t_end: 10.0, v0: 20.0, u: |t| held(2.0 * DEG * (PI * t).sin()) },
     ]
 }
 
 /// The compared signals: states and diagnostics, with the floors of tests/conftest.py.
 const NS: usize = 18;
-const FLOORS: [f64; NS] = [0.1, 0.01, 1e-3, 0.1, 0.1, 0.1, 0.1, 1e-3, 0.01, 0.01, 1e-3, 1e-3, 1e-4, 1e-4, 10.0, 10.0, 10.0, 10.0];
-const NAMES: [&str; NS] =
-    ["v_x", "v_y", "r", "omega_f", "omega_r", "x", "y", "psi", "a_x", "a_y", "alpha_f", "alpha_r", "lambda_f", "lambda_r", "F_x_f", "F_y_f", "F_x_r", "F_y_r"];
+const FLOORS: [f64; NS] =
+    [0.1, 0.01, 1e-3, 0.1, 0.1, 0.1, 0.1, 1e-3, 0.01, 0.01, 1e-3, 1e-3, 1e-4, 1e-4, 10.0, 10.0, 10.0, 10.0];
+const NAMES: [&str; NS] = [
+    "v_x", "v_y", "r", "omega_f", "omega_r", "x", "y", "psi", "a_x", "a_y", "alpha_f", "alpha_r", "lambda_f",
+    "lambda_r", "F_x_f", "F_y_f", "F_x_r", "F_y_r",
+];
 
 fn signals(p: &Params, u: &Inputs, x: &SVector<f64, N>) -> [f64; NS] {
     let xa: [f64; N] = (*x).into();
     let (_, d) = st::rhs(p, u, &xa);
     let mut s = [0.0; NS];
     s[..N].copy_from_slice(&xa);
-    s[N..].copy_from_slice(&[d.a_x, d.a_y, d.alpha_f, d.alpha_r, d.lambda_f, d.lambda_r, d.f_x_f, d.f_y_f, d.f_x_r, d.f_y_r]);
+    s[N..].copy_from_slice(&[
+        d.a_x, d.a_y, d.alpha_f, d.alpha_r, d.lambda_f, d.lambda_r, d.f_x_f, d.f_y_f, d.f_x_r, d.f_y_r,
+    ]);
     s
 }
 
 /// The FMU's integrator settings at relative tolerance `rtol`.
 fn integrator(rtol: f64) -> Rodas4<N> {
-    Rodas4 { rtol, atol: SVector::from(NOMINALS) * rtol, rtol_weight: SVector::from(RTOL_WEIGHTS), ..Default::default() }
+    Rodas4 {
+        rtol,
+        atol: SVector::from(NOMINALS) * rtol,
+        rtol_weight: SVector::from(RTOL_WEIGHTS),
+        ..Default::default()
+    }
 }
 
 /// `h phi_k(h J) w` for k = 1 or 3 (`phi_k(z) = (exp(z) - sum_{j<k} z^j/j!)/z^k`), from the
@@ -151,12 +178,25 @@ const K: usize = S + W;
 
 /// The library's ETDRK4 as the FMU configures it, at `rtol` (`fixed`: accept every step).
 fn exponential(rtol: f64) -> Etdrk4<N, S, W, K> {
-    Etdrk4 { rtol, atol: SVector::from(NOMINALS) * rtol, rtol_weight: SVector::from(RTOL_WEIGHTS), ..Default::default() }
+    Etdrk4 {
+        rtol,
+        atol: SVector::from(NOMINALS) * rtol,
+        rtol_weight: SVector::from(RTOL_WEIGHTS),
+        ..Default::default()
+    }
 }
 
 /// One communication step as the FMU takes it: ETDRK4, RODAS4 where ETDRK4 gives up
 /// (counted in `fallbacks`).
-fn fmu_step(e: &mut Etdrk4<N, S, W, K>, r: &mut Rodas4<N>, fallbacks: &mut u64, sys: &System, x: &mut SVector<f64, N>, t0: f64, t1: f64) {
+fn fmu_step(
+    e: &mut Etdrk4<N, S, W, K>,
+    r: &mut Rodas4<N>,
+    fallbacks: &mut u64,
+    sys: &System,
+    x: &mut SVector<f64, N>,
+    t0: f64,
+    t1: f64,
+) {
     let mut trial = e.clone();
     let mut y = *x;
     if trial.integrate(sys, &mut y, t0, t1).is_ok() {
@@ -205,7 +245,8 @@ fn run_with(m: &Manoeuvre, mut step: impl FnMut(&System, &mut SVector<f64, N>, f
 fn worst(reference: &[[f64; NS]], got: &[[f64; NS]]) -> (f64, &'static str) {
     let mut w = (0.0, "");
     for j in 0..NS {
-        let (lo, hi) = reference.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), s| (l.min(s[j]), h.max(s[j])));
+        let (lo, hi) =
+            reference.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), s| (l.min(s[j]), h.max(s[j])));
         let err = reference.iter().zip(got).fold(0.0f64, |e, (r, g)| e.max((r[j] - g[j]).abs()));
         let rel = err / (hi - lo).max(FLOORS[j]);
         if rel > w.0 {
@@ -236,7 +277,8 @@ fn main() {
         let mut x = SVector::from(initial_state(&p, &u, 20.0, 0.0, 0.0, [0.0; 3]));
         integrator(1e-10).integrate(&System { p, u }, &mut x, 0.0, 2.0).unwrap();
         let (_, j) = System { p, u }.jacobian(&x);
-        let mut ev: Vec<f64> = j.fixed_view::<5, 5>(0, 0).into_owned().complex_eigenvalues().iter().map(|c| c.re).collect();
+        let mut ev: Vec<f64> =
+            j.fixed_view::<5, 5>(0, 0).into_owned().complex_eigenvalues().iter().map(|c| c.re).collect();
         ev.sort_by(f64::total_cmp);
         println!("wheel-slip eigenvalues at 20 m/s, steer {:.0} deg: {:.0}, {:.0} 1/s", delta / DEG, ev[0], ev[1]);
         zs.push(ev[0] * DT);
@@ -252,7 +294,10 @@ fn main() {
             for _ in 0..reps {
                 std::hint::black_box(std::hint::black_box(hj).exp());
             }
-            println!("matrix exponential of the 8x8 h J (nalgebra): {:.1} us each", (cpu_seconds() - t0) / reps as f64 * 1e6);
+            println!(
+                "matrix exponential of the 8x8 h J (nalgebra): {:.1} us each",
+                (cpu_seconds() - t0) / reps as f64 * 1e6
+            );
         }
     }
     zs.push(-20.0);
@@ -316,26 +361,36 @@ fn main() {
         }
         print!(" | exprb32");
         for k in [1, 2] {
-            let (e, _) = worst(&reference, &run_with(&m, |sys, x, _, _| (0..k).for_each(|_| exprb32(sys, x, DT / k as f64))));
+            let (e, _) =
+                worst(&reference, &run_with(&m, |sys, x, _, _| (0..k).for_each(|_| exprb32(sys, x, DT / k as f64))));
             print!("  {k}: {e:7.1e}");
         }
         print!(" | ETDRK4 fixed");
         for k in [1, 2] {
             let h = DT / k as f64;
             let mut e = exponential(1e9);
-            let (err, _) = worst(&reference, &run_with(&m, |sys, x, t0, _| {
-                for i in 0..k {
-                    (e.h, e.h_first) = (h * (1.0 + 1e-9), h * (1.0 + 1e-9));
-                    e.integrate(sys, x, t0 + i as f64 * h, t0 + (i + 1) as f64 * h).unwrap();
-                }
-            }));
+            let (err, _) = worst(
+                &reference,
+                &run_with(&m, |sys, x, t0, _| {
+                    for i in 0..k {
+                        (e.h, e.h_first) = (h * (1.0 + 1e-9), h * (1.0 + 1e-9));
+                        e.integrate(sys, x, t0 + i as f64 * h, t0 + (i + 1) as f64 * h).unwrap();
+                    }
+                }),
+            );
             print!("  {k}: {err:7.1e}");
         }
         for rtol in [1e-6, 1e-5, 1e-10] {
             let (mut e, mut r, mut fallbacks) = (exponential(rtol), integrator(rtol), 0);
-            let (err, _) = worst(&reference, &run_with(&m, |sys, x, t0, t1| fmu_step(&mut e, &mut r, &mut fallbacks, sys, x, t0, t1)));
+            let (err, _) = worst(
+                &reference,
+                &run_with(&m, |sys, x, t0, t1| fmu_step(&mut e, &mut r, &mut fallbacks, sys, x, t0, t1)),
+            );
             let per = (e.stats.steps + e.stats.rejected) as f64 / (m.t_end / DT);
-            print!(" | ETDRK4 {rtol:.0e}: {err:7.1e} ({per:.2} steps, {} rejected, {fallbacks} to RODAS4)", e.stats.rejected);
+            print!(
+                " | ETDRK4 {rtol:.0e}: {err:7.1e} ({per:.2} steps, {} rejected, {fallbacks} to RODAS4)",
+                e.stats.rejected
+            );
         }
         println!(" | F_x_f range {fx_range:.0} N");
     }

@@ -7,7 +7,6 @@
 //!   `modelDescription/<Model>.xml`.
 //! * [`fmi`]: the FMI 2.0 C ABI shared by all models; the only place with `unsafe`.
 
-
 pub mod display;
 pub mod fmi;
 pub mod integrator;

@@ -11,7 +11,14 @@ use vehicle_fmu::models::single_track::md::{self, vr};
 /// A logger with a fixed argument list. The real type is variadic; on the C ABI of our
 /// targets a call through the variadic type passes the same registers, and the FMU
 /// always passes exactly one argument after the format.
-unsafe extern "C" fn collect(env: *mut c_void, _name: Fmi2String, status: i32, cat: Fmi2String, fmt: Fmi2String, msg: Fmi2String) {
+unsafe extern "C" fn collect(
+    env: *mut c_void,
+    _name: Fmi2String,
+    status: i32,
+    cat: Fmi2String,
+    fmt: Fmi2String,
+    msg: Fmi2String,
+) {
     let log = unsafe { &mut *(env as *mut Vec<(i32, String, String)>) };
     let fmt = unsafe { CStr::from_ptr(fmt) }.to_string_lossy().into_owned();
     assert_eq!(fmt, "%s", "the logger must be called with \"%s\" as format");
@@ -31,7 +38,10 @@ impl Host {
     fn new() -> Host {
         let mut log = Box::new(Vec::new());
         let logger: Fmi2CallbackLogger = unsafe {
-            std::mem::transmute::<unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String), Fmi2CallbackLogger>(collect)
+            std::mem::transmute::<
+                unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String),
+                Fmi2CallbackLogger,
+            >(collect)
         };
         let callbacks = Box::new(Fmi2CallbackFunctions {
             logger: Some(logger),
@@ -73,7 +83,9 @@ fn ready_at(host: &Host, start: f64) -> Fmi2Component {
 /// A model-exchange instance in continuous-time mode, with `start` set before
 /// initialization.
 fn me_ready(host: &Host, start: &[(u32, f64)]) -> Fmi2Component {
-    let c = unsafe { fmi2Instantiate(c"car".as_ptr(), 0, guid().as_ptr(), c"file:///tmp".as_ptr(), &*host.callbacks, 0, 0) };
+    let c = unsafe {
+        fmi2Instantiate(c"car".as_ptr(), 0, guid().as_ptr(), c"file:///tmp".as_ptr(), &*host.callbacks, 0, 0)
+    };
     assert!(!c.is_null());
     assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, 0);
     for &(r, v) in start {
@@ -103,7 +115,8 @@ fn get(c: Fmi2Component, r: u32) -> f64 {
 
 #[test]
 fn the_guid_in_the_packaged_xml_is_the_one_instantiate_checks() {
-    let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/SingleTrack.xml")).unwrap();
+    let xml =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/SingleTrack.xml")).unwrap();
     assert!(xml.contains(&format!("guid=\"{}\"", md::GUID)));
     let host = Host::new();
     let c = host.instantiate(&guid());
@@ -204,7 +217,14 @@ fn bad_input_is_an_error_that_names_the_culprit_and_loses_nothing() {
 
 #[test]
 fn invalid_parameters_fail_exit_initialization_naming_them() {
-    for (r, val, name) in [(vr::M, -1.0, "m"), (vr::M, 0.0, "m"), (vr::I_W, 0.0, "I_w"), (vr::L_F, -1.6, "l_f"), (vr::R_W, 0.0, "R_w"), (vr::I_Z, 0.0, "I_z")] {
+    for (r, val, name) in [
+        (vr::M, -1.0, "m"),
+        (vr::M, 0.0, "m"),
+        (vr::I_W, 0.0, "I_w"),
+        (vr::L_F, -1.6, "l_f"),
+        (vr::R_W, 0.0, "R_w"),
+        (vr::I_Z, 0.0, "I_z"),
+    ] {
         let host = Host::new();
         let c = host.instantiate(&guid());
         assert_eq!(unsafe { fmi2SetReal(c, &r, 1, &val) }, 0, "{name}");
@@ -317,7 +337,11 @@ fn a_terminated_model_exchange_instance_refuses_every_co_simulation_function() {
     assert_eq!(unsafe { fmi2Terminate(c) }, 0);
     let (mut t, mut b, mut st) = (f64::NAN, 7, 7);
     assert_eq!(unsafe { fmi2GetRealStatus(c, 2, &mut t) }, 3);
-    assert!(host.last().contains("fmi2GetRealStatus") && host.last().contains("co-simulation function"), "{}", host.last());
+    assert!(
+        host.last().contains("fmi2GetRealStatus") && host.last().contains("co-simulation function"),
+        "{}",
+        host.last()
+    );
     assert_eq!(unsafe { fmi2GetBooleanStatus(c, 3, &mut b) }, 3);
     assert_eq!(unsafe { fmi2GetStatus(c, 0, &mut st) }, 3);
     let mut d = f64::NAN;
@@ -412,8 +436,16 @@ fn outputs_read_after_a_step_are_those_of_the_new_state() {
         let (v_x, v_y, r) = (get(c, vr::V_X), get(c, vr::V_Y), get(c, vr::R));
         let (a_x, a_y) = (get(c, vr::A_X), get(c, vr::A_Y));
         let (dv_x, dv_y) = (get(c, vr::DER_V_X), get(c, vr::DER_V_Y));
-        assert!((a_y - (dv_y + r * v_x)).abs() <= 1e-12 * a_y.abs().max(1.0), "step {k}: a_y {a_y} vs {}", dv_y + r * v_x);
-        assert!((a_x - (dv_x - r * v_y)).abs() <= 1e-12 * a_x.abs().max(1.0), "step {k}: a_x {a_x} vs {}", dv_x - r * v_y);
+        assert!(
+            (a_y - (dv_y + r * v_x)).abs() <= 1e-12 * a_y.abs().max(1.0),
+            "step {k}: a_y {a_y} vs {}",
+            dv_y + r * v_x
+        );
+        assert!(
+            (a_x - (dv_x - r * v_y)).abs() <= 1e-12 * a_x.abs().max(1.0),
+            "step {k}: a_x {a_x} vs {}",
+            dv_x - r * v_y
+        );
         assert!(r.abs() > 1e-3, "step {k}: the car turns (r = {r})");
     }
     unsafe { fmi2FreeInstance(c) };
@@ -586,7 +618,12 @@ fn inputs_outside_a_road_vehicle_s_range_are_refused() {
     // 3 likewise. Values at the bounds are taken.
     let host = Host::new();
     let c = ready(&host);
-    for (r, v, name) in [(vr::TAU_DRIVE_R, 1e20, "tau_drive_r"), (vr::TAU_BRAKE_F, 2e5, "tau_brake_f"), (vr::DELTA_F, 1.6, "delta_f"), (vr::MU, 3.5, "mu")] {
+    for (r, v, name) in [
+        (vr::TAU_DRIVE_R, 1e20, "tau_drive_r"),
+        (vr::TAU_BRAKE_F, 2e5, "tau_brake_f"),
+        (vr::DELTA_F, 1.6, "delta_f"),
+        (vr::MU, 3.5, "mu"),
+    ] {
         assert_eq!(unsafe { fmi2SetReal(c, &r, 1, &v) }, 3, "{name}");
         assert!(host.last().contains(name) && host.last().contains("above its maximum"), "{}", host.last());
     }

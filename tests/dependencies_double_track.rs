@@ -10,9 +10,9 @@ use vehicle_fmu::models::double_track::{md, DoubleTrack};
 use vehicle_fmu::models::ode::OdeModel;
 use vehicle_fmu::physics::double_track::{s, N, NU};
 
+mod common;
 #[path = "../src/codegen/description.rs"]
 mod description;
-mod common;
 
 use common::{get_all, Host, CS};
 use vehicle_fmu::fmi::exports::{fmi2EnterInitializationMode, fmi2FreeInstance, fmi2SetReal};
@@ -83,7 +83,14 @@ fn declared_dependencies_are_exactly_the_sparsity_of_the_exact_jacobian() {
         .derivatives
         .iter()
         .chain(ms.outputs.iter())
-        .flat_map(|l| l.unknowns.iter().map(|u| (u.index, u.dependencies.as_deref().unwrap_or("").split_whitespace().map(|d| d.parse().unwrap()).collect())))
+        .flat_map(|l| {
+            l.unknowns.iter().map(|u| {
+                (
+                    u.index,
+                    u.dependencies.as_deref().unwrap_or("").split_whitespace().map(|d| d.parse().unwrap()).collect(),
+                )
+            })
+        })
         .collect();
     // Knowns: states then inputs, as 1-based variable indices.
     let knowns: Vec<usize> = DoubleTrack::STATES.iter().chain(DoubleTrack::INPUTS.iter()).map(|i| i + 1).collect();
@@ -133,7 +140,9 @@ fn declared_dependencies_are_exactly_the_sparsity_of_the_exact_jacobian() {
     // derivative is zero wherever it exists, but its value depends on what the load does
     // (the test below crosses the threshold). Its dependencies are F_z's, as F_z's are the
     // raw load's wherever the wheel is on the ground.
-    for (lift, f_z) in [(vr::LIFT_FL, vr::F_Z_FL), (vr::LIFT_FR, vr::F_Z_FR), (vr::LIFT_RL, vr::F_Z_RL), (vr::LIFT_RR, vr::F_Z_RR)] {
+    for (lift, f_z) in
+        [(vr::LIFT_FL, vr::F_Z_FL), (vr::LIFT_FR, vr::F_Z_FR), (vr::LIFT_RL, vr::F_Z_RL), (vr::LIFT_RR, vr::F_Z_RR)]
+    {
         let (jl, jz) = (position(index_of(lift) - 1).unwrap(), position(index_of(f_z) - 1).unwrap());
         assert!(observed[jl].1.is_empty(), "a lift flag with a nonzero derivative");
         observed[jl].1 = observed[jz].1.clone();
@@ -175,9 +184,17 @@ fn declared_initial_unknown_dependencies_are_the_knowns_that_change_them() {
     // points through the C ABI, every initial unknown that changes must declare it.
     let md_ = description::parse(md::MODEL_DESCRIPTION_XML).unwrap();
     let ms = &md_.raw.model_structure;
-    let deps = |u: &description::Unknown| -> Vec<usize> { u.dependencies.as_deref().unwrap_or("").split_whitespace().map(|d| d.parse().unwrap()).collect() };
-    let declared: Vec<(usize, Vec<usize>)> = ms.initial_unknowns.as_ref().unwrap().unknowns.iter().map(|u| (u.index, deps(u))).collect();
-    let runtime: Vec<(usize, Vec<usize>)> = ms.derivatives.iter().chain(ms.outputs.iter()).flat_map(|l| l.unknowns.iter().map(|u| (u.index, deps(u)))).collect();
+    let deps = |u: &description::Unknown| -> Vec<usize> {
+        u.dependencies.as_deref().unwrap_or("").split_whitespace().map(|d| d.parse().unwrap()).collect()
+    };
+    let declared: Vec<(usize, Vec<usize>)> =
+        ms.initial_unknowns.as_ref().unwrap().unknowns.iter().map(|u| (u.index, deps(u))).collect();
+    let runtime: Vec<(usize, Vec<usize>)> = ms
+        .derivatives
+        .iter()
+        .chain(ms.outputs.iter())
+        .flat_map(|l| l.unknowns.iter().map(|u| (u.index, deps(u))))
+        .collect();
     use md::vr;
     let (v, beta, r) = (index_of(vr::V), index_of(vr::BETA), index_of(vr::R));
     let deltas = [vr::DELTA_FL, vr::DELTA_FR, vr::DELTA_RL, vr::DELTA_RR].map(index_of);
@@ -190,7 +207,8 @@ fn declared_initial_unknown_dependencies_are_the_knowns_that_change_them() {
             _ => vec![DoubleTrack::STATES[k] + 1],
         }
     };
-    let parameters: Vec<usize> = (1..=md::VARIABLES.len()).filter(|&k| md::VARIABLES[k - 1].causality == Causality::Parameter).collect();
+    let parameters: Vec<usize> =
+        (1..=md::VARIABLES.len()).filter(|&k| md::VARIABLES[k - 1].causality == Causality::Parameter).collect();
     let expected: Vec<(usize, Vec<usize>)> = declared
         .iter()
         .map(|&(i, _)| {
@@ -198,7 +216,11 @@ fn declared_initial_unknown_dependencies_are_the_knowns_that_change_them() {
             let through = match state_of(i) {
                 Some(k) => init_map(k),
                 None => {
-                    let at_run_time = &runtime.iter().find(|(j, _)| *j == i).unwrap_or_else(|| panic!("initial unknown {i} is neither a state nor in Outputs/Derivatives")).1;
+                    let at_run_time = &runtime
+                        .iter()
+                        .find(|(j, _)| *j == i)
+                        .unwrap_or_else(|| panic!("initial unknown {i} is neither a state nor in Outputs/Derivatives"))
+                        .1;
                     at_run_time.iter().flat_map(|&k| state_of(k).map(init_map).unwrap_or(vec![k])).collect()
                 }
             };
@@ -268,7 +290,12 @@ fn declared_initial_unknown_dependencies_are_the_knowns_that_change_them() {
                 if a.to_bits() != b.to_bits() {
                     changed += 1;
                     let (i, dec) = &declared[j];
-                    assert!(dec.contains(&k), "initial {} changes with {} but does not declare it", md_.variables[i - 1].name, md_.variables[k - 1].name);
+                    assert!(
+                        dec.contains(&k),
+                        "initial {} changes with {} but does not declare it",
+                        md_.variables[i - 1].name,
+                        md_.variables[k - 1].name
+                    );
                 }
             }
         }
@@ -297,11 +324,15 @@ fn a_lift_flag_changes_with_the_roll_that_unloads_its_wheel() {
         u[12..].fill(1.0);
         let mut out = [f64::NAN; 4];
         let lifts = [vr::LIFT_FL, vr::LIFT_FR, vr::LIFT_RL, vr::LIFT_RR].map(|r| index_of(r) - 1);
-        model.eval(&x, &u, Some(&mut |var, v: f64| {
-            if let Some(k) = lifts.iter().position(|&l| l == var) {
-                out[k] = v;
-            }
-        }));
+        model.eval(
+            &x,
+            &u,
+            Some(&mut |var, v: f64| {
+                if let Some(k) = lifts.iter().position(|&l| l == var) {
+                    out[k] = v;
+                }
+            }),
+        );
         out
     };
     assert_eq!(flags(0.0, 0.0), [0.0; 4]);
@@ -336,7 +367,12 @@ fn initialization_mode_directional_derivatives_follow_the_start_values() {
     let unknowns = [vr::V_X, vr::V_Y, vr::OMEGA_FL, vr::OMEGA_FR, vr::OMEGA_RL, vr::OMEGA_RR];
     for &(k, x0) in &base {
         let mut exact = [f64::NAN; 6];
-        assert_eq!(unsafe { fmi2GetDirectionalDerivative(c, unknowns.as_ptr(), 6, &k, 1, &1.0, exact.as_mut_ptr()) }, 0, "{}", host.last());
+        assert_eq!(
+            unsafe { fmi2GetDirectionalDerivative(c, unknowns.as_ptr(), 6, &k, 1, &1.0, exact.as_mut_ptr()) },
+            0,
+            "{}",
+            host.last()
+        );
         let h = 1e-6 * x0.abs();
         let at = |x: f64| {
             assert_eq!(unsafe { fmi2SetReal(c, &k, 1, &x) }, 0);
@@ -345,7 +381,11 @@ fn initialization_mode_directional_derivatives_follow_the_start_values() {
         let (yp, ym, y0) = (at(x0 + h), at(x0 - h), at(x0));
         for j in 0..6 {
             let fd = (yp[j] - ym[j]) / (2.0 * h);
-            assert!((exact[j] - fd).abs() <= 1e-6 * (exact[j].abs() + y0[j].abs() / x0.abs()), "unknown {j} / known {k}: {} vs {fd}", exact[j]);
+            assert!(
+                (exact[j] - fd).abs() <= 1e-6 * (exact[j].abs() + y0[j].abs() / x0.abs()),
+                "unknown {j} / known {k}: {} vs {fd}",
+                exact[j]
+            );
         }
     }
     unsafe { fmi2FreeInstance(c) };

@@ -16,14 +16,18 @@ use vehicle_fmu::physics::single_track::Params;
 mod description;
 
 const STATES: [u32; 8] = [vr::V_X, vr::V_Y, vr::R, vr::OMEGA_F, vr::OMEGA_R, vr::X, vr::Y, vr::PSI];
-const DERS: [u32; 8] = [vr::DER_V_X, vr::DER_V_Y, vr::DER_R, vr::DER_OMEGA_F, vr::DER_OMEGA_R, vr::DER_X, vr::DER_Y, vr::DER_PSI];
-const INPUTS: [u32; 7] = [vr::DELTA_F, vr::DELTA_R, vr::TAU_DRIVE_F, vr::TAU_BRAKE_F, vr::TAU_DRIVE_R, vr::TAU_BRAKE_R, vr::MU];
+const DERS: [u32; 8] =
+    [vr::DER_V_X, vr::DER_V_Y, vr::DER_R, vr::DER_OMEGA_F, vr::DER_OMEGA_R, vr::DER_X, vr::DER_Y, vr::DER_PSI];
+const INPUTS: [u32; 7] =
+    [vr::DELTA_F, vr::DELTA_R, vr::TAU_DRIVE_F, vr::TAU_BRAKE_F, vr::TAU_DRIVE_R, vr::TAU_BRAKE_R, vr::MU];
 const NOMINALS: [f64; 8] = [10.0, 1.0, 1.0, 10.0, 10.0, 10.0, 10.0, 1.0];
 const INPUT_SCALES: [f64; 7] = [0.1, 0.1, 100.0, 100.0, 100.0, 100.0, 1.0];
 
 fn dd(host: &Host, c: Fmi2Component, unknowns: &[u32], known: u32, seed: f64) -> Vec<f64> {
     let mut out = vec![f64::NAN; unknowns.len()];
-    let st = unsafe { fmi2GetDirectionalDerivative(c, unknowns.as_ptr(), unknowns.len(), &known, 1, &seed, out.as_mut_ptr()) };
+    let st = unsafe {
+        fmi2GetDirectionalDerivative(c, unknowns.as_ptr(), unknowns.len(), &known, 1, &seed, out.as_mut_ptr())
+    };
     assert_eq!(st, 0, "{}", host.last());
     out
 }
@@ -95,8 +99,12 @@ fn directional_derivatives_agree_with_central_differences_at_random_points() {
     for _ in 0..20 {
         let (x, u) = random_point(&mut rng);
         set_point(&host, c, &x, &u);
-        let knowns: Vec<(u32, f64)> =
-            STATES.iter().zip(NOMINALS).map(|(&r, n)| (r, 1e-6 * n)).chain(INPUTS.iter().zip(INPUT_SCALES).map(|(&r, s)| (r, 1e-6 * s))).collect();
+        let knowns: Vec<(u32, f64)> = STATES
+            .iter()
+            .zip(NOMINALS)
+            .map(|(&r, n)| (r, 1e-6 * n))
+            .chain(INPUTS.iter().zip(INPUT_SCALES).map(|(&r, s)| (r, 1e-6 * s)))
+            .collect();
         for (k, &(known, h)) in knowns.iter().enumerate() {
             let exact = dd(&host, c, &unk, known, 1.0);
             let eval = |delta: f64| {
@@ -118,7 +126,13 @@ fn directional_derivatives_agree_with_central_differences_at_random_points() {
                 let tol = 1e-5 * (1.0 + exact[i].abs()) + 1e-15 * scale / h;
                 let err = (fd - exact[i]).abs();
                 worst = worst.max(err / (1.0 + exact[i].abs()));
-                assert!(err < tol, "d {} / d {}: dual {} vs central difference {fd} at x = {x:?}, u = {u:?}", name(unk[i]), name(known), exact[i]);
+                assert!(
+                    err < tol,
+                    "d {} / d {}: dual {} vs central difference {fd} at x = {x:?}, u = {u:?}",
+                    name(unk[i]),
+                    name(known),
+                    exact[i]
+                );
             }
         }
     }
@@ -168,7 +182,12 @@ fn a_and_b_at_straight_running_are_the_linear_bicycle_model() {
         let ks = [vr::V_Y, vr::DELTA_F];
         let seeds = [2.0, -3.0];
         let mut out = [0.0; 2];
-        assert_eq!(unsafe { fmi2GetDirectionalDerivative(c, rows.as_ptr(), 2, ks.as_ptr(), 2, seeds.as_ptr(), out.as_mut_ptr()) }, 0);
+        assert_eq!(
+            unsafe {
+                fmi2GetDirectionalDerivative(c, rows.as_ptr(), 2, ks.as_ptr(), 2, seeds.as_ptr(), out.as_mut_ptr())
+            },
+            0
+        );
         out
     };
     for k in 0..2 {
@@ -298,7 +317,8 @@ fn declared_initial_unknown_dependencies_cover_every_known_that_changes_them() {
     // Perturbing one known at a time, every initial unknown that changes must declare it.
     let md_ = structure();
     let iu = md_.raw.model_structure.initial_unknowns.as_ref().unwrap();
-    let declared: Vec<(usize, Vec<usize>)> = iu.unknowns.iter().map(|u| (u.index, parse_deps(&u.dependencies))).collect();
+    let declared: Vec<(usize, Vec<usize>)> =
+        iu.unknowns.iter().map(|u| (u.index, parse_deps(&u.dependencies))).collect();
     let unk: Vec<u32> = declared.iter().map(|(i, _)| md::VARIABLES[i - 1].vr).collect();
     let knowns: Vec<usize> = md::VARIABLES
         .iter()
@@ -308,7 +328,15 @@ fn declared_initial_unknown_dependencies_cover_every_known_that_changes_them() {
         .collect();
     let bases: [&[(u32, f64)]; 3] = [
         &[],
-        &[(vr::DELTA_F, 0.05), (vr::DELTA_R, -0.01), (vr::BETA, 0.02), (vr::R, 0.1), (vr::TAU_DRIVE_R, 300.0), (vr::TAU_BRAKE_F, 200.0), (vr::PSI, 0.4)],
+        &[
+            (vr::DELTA_F, 0.05),
+            (vr::DELTA_R, -0.01),
+            (vr::BETA, 0.02),
+            (vr::R, 0.1),
+            (vr::TAU_DRIVE_R, 300.0),
+            (vr::TAU_BRAKE_F, 200.0),
+            (vr::PSI, 0.4),
+        ],
         &[(vr::V, 0.1), (vr::TAU_BRAKE_F, 2000.0), (vr::TAU_BRAKE_R, 100.0), (vr::DELTA_F, -0.2)],
     ];
     let host = Host::new();
@@ -365,7 +393,12 @@ fn output_derivatives_are_the_time_derivatives_of_the_outputs() {
     let outs = outputs();
     let orders = vec![1; outs.len()];
     let mut exact = vec![0.0; outs.len()];
-    assert_eq!(unsafe { fmi2GetRealOutputDerivatives(c, outs.as_ptr(), outs.len(), orders.as_ptr(), exact.as_mut_ptr()) }, 0, "{}", host.last());
+    assert_eq!(
+        unsafe { fmi2GetRealOutputDerivatives(c, outs.as_ptr(), outs.len(), orders.as_ptr(), exact.as_mut_ptr()) },
+        0,
+        "{}",
+        host.last()
+    );
     let y0 = get_all(c, &outs);
     let mut s: Fmi2FmuState = std::ptr::null_mut();
     assert_eq!(unsafe { fmi2GetFMUstate(c, &mut s) }, 0);
@@ -465,7 +498,16 @@ fn initialization_mode_directional_derivatives_are_those_of_the_start_values() {
     let host = Host::new();
     let c = host.instantiate(CS);
     assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, 0);
-    let base = [(vr::V, 15.0), (vr::BETA, 0.05), (vr::R, 0.2), (vr::PSI, 0.3), (vr::DELTA_F, 0.03), (vr::DELTA_R, -0.01), (vr::TAU_DRIVE_R, 200.0), (vr::MU, 0.8)];
+    let base = [
+        (vr::V, 15.0),
+        (vr::BETA, 0.05),
+        (vr::R, 0.2),
+        (vr::PSI, 0.3),
+        (vr::DELTA_F, 0.03),
+        (vr::DELTA_R, -0.01),
+        (vr::TAU_DRIVE_R, 200.0),
+        (vr::MU, 0.8),
+    ];
     for &(r, v) in &base {
         set(&host, c, r, v);
     }
@@ -473,7 +515,14 @@ fn initialization_mode_directional_derivatives_are_those_of_the_start_values() {
     let name = |r: u32| md::VARIABLES.iter().find(|v| v.vr == r).unwrap().name;
     for &(k, x0) in &base {
         let mut exact = vec![f64::NAN; unknowns.len()];
-        assert_eq!(unsafe { fmi2GetDirectionalDerivative(c, unknowns.as_ptr(), unknowns.len(), &k, 1, &1.0, exact.as_mut_ptr()) }, 0, "{}", host.last());
+        assert_eq!(
+            unsafe {
+                fmi2GetDirectionalDerivative(c, unknowns.as_ptr(), unknowns.len(), &k, 1, &1.0, exact.as_mut_ptr())
+            },
+            0,
+            "{}",
+            host.last()
+        );
         let h = 1e-6 * x0.abs().max(1e-2);
         let at = |x: f64| {
             set(&host, c, k, x);
@@ -487,7 +536,13 @@ fn initialization_mode_directional_derivatives_are_those_of_the_start_values() {
             }
             let fd = (yp[j] - ym[j]) / (2.0 * h);
             let tol = 1e-6 * (exact[j].abs() + y0[j].abs() / x0.abs().max(1e-2)) + 1e-9;
-            assert!((exact[j] - fd).abs() <= tol, "d {} / d {}: exact {} vs difference {fd}", name(unknowns[j]), name(k), exact[j]);
+            assert!(
+                (exact[j] - fd).abs() <= tol,
+                "d {} / d {}: exact {} vs difference {fd}",
+                name(unknowns[j]),
+                name(k),
+                exact[j]
+            );
         }
     }
     // Parameters are knowns of the InitialUnknowns, but their derivatives are not

@@ -117,7 +117,14 @@ fn take_log() -> Log {
 /// The logger, with a fixed argument list: the real type is variadic, and on the C ABI of
 /// our targets a call through it passes the same registers. It must not panic (that would
 /// abort the process): what is wrong is recorded and checked after the call.
-unsafe extern "C" fn logger(env: *mut c_void, name: Fmi2String, status: i32, category: Fmi2String, fmt: Fmi2String, msg: Fmi2String) {
+unsafe extern "C" fn logger(
+    env: *mut c_void,
+    name: Fmi2String,
+    status: i32,
+    category: Fmi2String,
+    fmt: Fmi2String,
+    msg: Fmi2String,
+) {
     let text = |p: Fmi2String| (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned());
     let (name, category, fmt, msg) = (text(name), text(category), text(fmt), text(msg));
     LOG.with(|l| {
@@ -144,7 +151,10 @@ unsafe extern "C" fn logger(env: *mut c_void, name: Fmi2String, status: i32, cat
 fn callbacks(env: usize, with_logger: bool) -> Fmi2CallbackFunctions {
     // SAFETY: the FMU always calls the logger with exactly one argument after the format.
     let logger: Fmi2CallbackLogger = unsafe {
-        std::mem::transmute::<unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String), Fmi2CallbackLogger>(logger)
+        std::mem::transmute::<
+            unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String),
+            Fmi2CallbackLogger,
+        >(logger)
     };
     Fmi2CallbackFunctions {
         logger: with_logger.then_some(logger),
@@ -234,7 +244,9 @@ impl Meta {
             outputs: with(&|v| v.base == BaseType::Real && v.causality == Causality::Output),
             states: model.state_indices().iter().map(vr_at).collect(),
             derivatives: model.derivative_indices().iter().map(vr_at).collect(),
-            others: with(&|v| v.base == BaseType::Real && matches!(v.causality, Causality::Parameter | Causality::Local)),
+            others: with(&|v| {
+                v.base == BaseType::Real && matches!(v.causality, Causality::Parameter | Causality::Local)
+            }),
         }
     }
 
@@ -243,7 +255,9 @@ impl Meta {
         self.info.variables.iter().find(|v| {
             v.vr == vr
                 && match base {
-                    BaseType::Integer | BaseType::Enumeration => matches!(v.base, BaseType::Integer | BaseType::Enumeration),
+                    BaseType::Integer | BaseType::Enumeration => {
+                        matches!(v.base, BaseType::Integer | BaseType::Enumeration)
+                    }
                     b => v.base == b,
                 }
         })
@@ -263,7 +277,9 @@ fn settable(state: State, v: &VarInfo) -> bool {
     match state {
         State::Instantiated => input || matches!(v.initial, Initial::Exact | Initial::Approx),
         State::InitializationMode => input || v.initial == Initial::Exact,
-        State::EventMode | State::StepComplete => input || (v.causality == Causality::Parameter && v.variability == Variability::Tunable),
+        State::EventMode | State::StepComplete => {
+            input || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
+        }
         State::ContinuousTimeMode => input && v.variability == Variability::Continuous,
         _ => false,
     }
@@ -423,7 +439,9 @@ fn field_at(b: &[u8], meta: &Meta, off: usize) -> String {
     }
     match fields(b, meta.info.variables.len(), meta.nx, meta.nu) {
         Some(fs) => match fs.iter().find(|f| (f.off..f.off + f.size()).contains(&off)) {
-            Some(f) if f.name == "values" && f.index != usize::MAX => format!("values[{}] ({})", f.index, meta.info.variables[f.index].name),
+            Some(f) if f.name == "values" && f.index != usize::MAX => {
+                format!("values[{}] ({})", f.index, meta.info.variables[f.index].name)
+            }
             Some(f) => format!("{}[{}]", f.name, f.index),
             None => "model identifier or GUID".into(),
         },
@@ -504,7 +522,10 @@ enum Effect {
     State(State),
     Time(f64),
     Reset,
-    Logging { on: bool, list: Vec<usize> },
+    Logging {
+        on: bool,
+        list: Vec<usize>,
+    },
     /// A new or overwritten open state (`None`: read what the instance holds), and where
     /// it came from.
     Open(usize, Option<Snap>, String),
@@ -615,7 +636,11 @@ fn stats(c: Fmi2Component) -> Option<Result<(u64, u64), String>> {
     let r = std::panic::catch_unwind(|| unsafe { with_instance(c, Instance::stats) });
     match r {
         Ok(s) => s.map(|s| Ok((s.steps, s.rejected))),
-        Err(p) => Some(Err(p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned()).unwrap_or_default())),
+        Err(p) => Some(Err(p
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| p.downcast_ref::<String>().cloned())
+            .unwrap_or_default())),
     }
 }
 
@@ -688,7 +713,11 @@ impl Fuzzer {
             DoStep => 6.0,
             SetReal | GetReal => 4.0,
             GetFmuState | SetFmuState | SerializeFmuState | DeSerializeFmuState => 2.0,
-            SetRealInputDerivatives | GetRealOutputDerivatives | SetContinuousStates | GetDerivatives | GetDirectionalDerivative => 2.0,
+            SetRealInputDerivatives
+            | GetRealOutputDerivatives
+            | SetContinuousStates
+            | GetDerivatives
+            | GetDirectionalDerivative => 2.0,
             EnterInitializationMode | ExitInitializationMode | SetupExperiment => 1.5,
             Instantiate => 0.6,
             Reset | Terminate => 0.4,
@@ -717,8 +746,11 @@ impl Fuzzer {
         let f = match t.live {
             Some(i) if self.rng.chance(0.4) => {
                 let (kind, state) = (fmu_type(self.insts[i].kind), self.insts[i].snap.state);
-                let legal: Vec<Func> =
-                    Func::ALL.iter().copied().filter(|f| *f != Func::Instantiate && f.belongs_to(kind) && f.allowed_in(state)).collect();
+                let legal: Vec<Func> = Func::ALL
+                    .iter()
+                    .copied()
+                    .filter(|f| *f != Func::Instantiate && f.belongs_to(kind) && f.allowed_in(state))
+                    .collect();
                 if legal.is_empty() {
                     self.weighted(Func::ALL)
                 } else {
@@ -798,7 +830,12 @@ impl Fuzzer {
 
     /// A handle that is no live instance: an FMU state's, or one never handed out.
     fn bogus_handle(&mut self) -> usize {
-        let states: Vec<usize> = self.insts.iter().flat_map(|i| i.open.iter().map(|o| o.0)).chain(self.freed_states.iter().copied()).collect();
+        let states: Vec<usize> = self
+            .insts
+            .iter()
+            .flat_map(|i| i.open.iter().map(|o| o.0))
+            .chain(self.freed_states.iter().copied())
+            .collect();
         if !states.is_empty() && self.rng.chance(0.5) {
             return self.rng.pick(&states);
         }
@@ -880,9 +917,9 @@ impl Fuzzer {
                     self.rng.pick(near)
                 } else {
                     {
-                    let random = self.rng.u64() as u32;
-                    self.rng.pick(&[u32::MAX, 1000, 500, 150, 64, 0x8000_0000, random])
-                }
+                        let random = self.rng.u64() as u32;
+                        self.rng.pick(&[u32::MAX, 1000, 500, 150, 64, 0x8000_0000, random])
+                    }
                 }
             })
             .collect()
@@ -918,7 +955,11 @@ impl Fuzzer {
         unsafe {
             with_instance(c, |i| {
                 let s = i.get_fmu_state();
-                let open = i.open_states.iter().map(|(h, o)| (*h, Snap { state: o.state, time: o.time, stop: o.stop_time })).collect();
+                let open = i
+                    .open_states
+                    .iter()
+                    .map(|(h, o)| (*h, Snap { state: o.state, time: o.time, stop: o.stop_time }))
+                    .collect();
                 (Snap { state: i.state, time: i.time(), stop: s.stop_time }, open)
             })
         }
@@ -959,7 +1000,11 @@ impl Fuzzer {
         if self.elapsed > self.slowest.0 {
             self.slowest = (self.elapsed, format!("#{} {desc} -> {}", self.index, status_name(out.status)));
         }
-        self.focus = self.insts.iter().find(|x| x.c == t.c && !x.c.is_null()).map(|x| (x.origin.clone(), x.history.iter().cloned().collect()));
+        self.focus = self
+            .insts
+            .iter()
+            .find(|x| x.c == t.c && !x.c.is_null())
+            .map(|x| (x.origin.clone(), x.history.iter().cloned().collect()));
         self.check(f, &t, &desc, &mut out, before, &log);
         let mut line = format!("#{} {desc} -> {}", self.index, status_name(out.status));
         if let Some(m) = log.msgs.iter().rev().find(|m| m.status >= 2) {
@@ -1040,7 +1085,10 @@ impl Fuzzer {
             let (env, name, meta, shadow_log) = (t.env, &t.name, &self.metas[t.m], &t.log);
             for m in &log.msgs {
                 if m.env != env || m.name != *name {
-                    let d = format!("message {:?} came with env {} and instanceName {:?}, expected {env} and {name:?}", m.text, m.env, m.name);
+                    let d = format!(
+                        "message {:?} came with env {} and instanceName {:?}, expected {env} and {name:?}",
+                        m.text, m.env, m.name
+                    );
                     self.fail("log message for another instance", f, desc, status, &d);
                 }
                 if let Some(k) = meta.category(&m.category) {
@@ -1056,9 +1104,21 @@ impl Fuzzer {
                     // One cause for every function: reported once.
                     let d = "the host's last fmi2SetDebugLogging was (fmi2False, 0, NULL), which switches debug logging off, as \
                              fmi2Instantiate with loggingOn = fmi2False does, and that keeps the error messages";
-                    self.fail("fmi2Error without a log message after fmi2SetDebugLogging(c, fmi2False, 0, NULL)", Func::SetDebugLogging, desc, status, d);
+                    self.fail(
+                        "fmi2Error without a log message after fmi2SetDebugLogging(c, fmi2False, 0, NULL)",
+                        Func::SetDebugLogging,
+                        desc,
+                        status,
+                        d,
+                    );
                 } else {
-                    self.fail("fmi2Error without a log message", f, desc, status, "logStatusError is on (the host did not switch it off by name)");
+                    self.fail(
+                        "fmi2Error without a log message",
+                        f,
+                        desc,
+                        status,
+                        "logStatusError is on (the host did not switch it off by name)",
+                    );
                 }
             }
         }
@@ -1080,7 +1140,8 @@ impl Fuzzer {
                 if after != before && direct_before == direct_after {
                     let meta = &self.metas[t.m];
                     // The first difference past the header (whose checksum differs with it).
-                    let first = |from: usize| before.iter().zip(&after).skip(from).position(|(a, b)| a != b).map(|k| k + from);
+                    let first =
+                        |from: usize| before.iter().zip(&after).skip(from).position(|(a, b)| a != b).map(|k| k + from);
                     let d = match first(HEADER_LEN).or_else(|| first(0)) {
                         Some(k) => format!("byte {k} ({}) of the serialized state changed", field_at(&before, meta, k)),
                         None => format!("the serialized state changed length {} -> {}", before.len(), after.len()),
@@ -1106,11 +1167,15 @@ impl Fuzzer {
         let mut expected = inst.open.clone();
         expected.sort_by_key(|o| o.0);
         let same_time = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
-        let same = |a: &Snap, b: &Snap| a.state == b.state && same_time(a.time, b.time) && a.stop.map(f64::to_bits) == b.stop.map(f64::to_bits);
+        let same = |a: &Snap, b: &Snap| {
+            a.state == b.state && same_time(a.time, b.time) && a.stop.map(f64::to_bits) == b.stop.map(f64::to_bits)
+        };
         let mut detail = String::new();
         if !same(&snap, &inst.snap) {
             detail = format!("the instance is {:?}, the calls made it {:?}", snap, inst.snap);
-        } else if expected.len() != open.len() || expected.iter().zip(&open).any(|(a, b)| a.0 != b.0 || !same(&a.1, &b.1)) {
+        } else if expected.len() != open.len()
+            || expected.iter().zip(&open).any(|(a, b)| a.0 != b.0 || !same(&a.1, &b.1))
+        {
             detail = format!("the open FMU states are {open:?}, the calls made them {expected:?}");
         }
         inst.snap = snap;
@@ -1132,7 +1197,8 @@ impl Fuzzer {
                 inst.snap = Snap { state: State::Instantiated, time: 0.0, stop: None };
                 inst.origin = format!("reset at #{index}");
                 let cats = metas[inst.m].info.log_categories;
-                inst.log = cats.iter().map(|c| inst.logging_on || matches!(*c, "logStatusError" | "logStatusFatal")).collect();
+                inst.log =
+                    cats.iter().map(|c| inst.logging_on || matches!(*c, "logStatusError" | "logStatusFatal")).collect();
                 inst.silenced = false;
             }
             Effect::Logging { on, list } => {
@@ -1157,7 +1223,8 @@ impl Fuzzer {
             }
             Effect::Open(h, snap, origin) => {
                 self.origins.insert(h, origin.chars().take(600).collect());
-                let snap = snap.or_else(|| Self::actual(inst.c).and_then(|(_, o)| o.iter().find(|o| o.0 == h).map(|o| o.1)));
+                let snap =
+                    snap.or_else(|| Self::actual(inst.c).and_then(|(_, o)| o.iter().find(|o| o.0 == h).map(|o| o.1)));
                 if let Some(snap) = snap {
                     match inst.open.iter_mut().find(|o| o.0 == h) {
                         Some(o) => o.1 = snap,
@@ -1257,21 +1324,41 @@ impl Fuzzer {
                             if r < 0.85 {
                                 Some(CString::new(self.rng.pick(cats)).unwrap())
                             } else if r < 0.95 {
-                                Some(CString::new(self.rng.pick(&["logAll", "", "logstatuserror", "logEvents", "logStatusError "])).unwrap())
+                                Some(
+                                    CString::new(self.rng.pick(&[
+                                        "logAll",
+                                        "",
+                                        "logstatuserror",
+                                        "logEvents",
+                                        "logStatusError ",
+                                    ]))
+                                    .unwrap(),
+                                )
                             } else {
                                 None
                             }
                         })
                         .collect();
-                    let ptrs: Vec<*const c_char> = names.iter().map(|s| s.as_ref().map_or(ptr::null(), |s| s.as_ptr())).collect();
+                    let ptrs: Vec<*const c_char> =
+                        names.iter().map(|s| s.as_ref().map_or(ptr::null(), |s| s.as_ptr())).collect();
                     let null = self.rng.chance(0.04);
                     desc = format!(
                         "fmi2SetDebugLogging({l}, loggingOn={on}, n={n}, categories={})",
-                        arr(null, format!("{:?}", names.iter().map(|s| s.as_ref().map(|s| s.to_string_lossy().into_owned())).collect::<Vec<_>>()))
+                        arr(
+                            null,
+                            format!(
+                                "{:?}",
+                                names
+                                    .iter()
+                                    .map(|s| s.as_ref().map(|s| s.to_string_lossy().into_owned()))
+                                    .collect::<Vec<_>>()
+                            )
+                        )
                     );
                     o.invalid_if(null && n > 0, "categories is NULL with n > 0");
                     o.invalid_if(!null && names.iter().any(Option::is_none), "a category is NULL");
-                    let list: Vec<usize> = names.iter().flatten().filter_map(|s| meta.category(&s.to_string_lossy())).collect();
+                    let list: Vec<usize> =
+                        names.iter().flatten().filter_map(|s| meta.category(&s.to_string_lossy())).collect();
                     o.invalid_if(!null && list.len() < names.iter().flatten().count(), "an unknown log category");
                     o.status = Some(self.ffi(&desc, || fmi2SetDebugLogging(c, on, n, ptr_or_null(null, &ptrs))));
                     o.effects.push(Effect::Logging { on: on != 0, list });
@@ -1299,7 +1386,10 @@ impl Fuzzer {
                     desc = format!(
                         "fmi2SetupExperiment({l}, toleranceDefined={tol_def}, tolerance={tol:e}, startTime={start:e}, stopTimeDefined={stop_def}, stopTime={stop:e})"
                     );
-                    o.invalid_if(tol_def != 0 && !(tol > 0.0 && tol.is_finite()), "tolerance is not a finite number > 0");
+                    o.invalid_if(
+                        tol_def != 0 && !(tol > 0.0 && tol.is_finite()),
+                        "tolerance is not a finite number > 0",
+                    );
                     o.invalid_if(!start.is_finite(), "startTime is not finite");
                     o.invalid_if(stop_def != 0 && !(stop >= start), "stopTime is NaN or before startTime");
                     o.status = Some(self.ffi(&desc, || fmi2SetupExperiment(c, tol_def, tol, start, stop_def, stop)));
@@ -1330,9 +1420,11 @@ impl Fuzzer {
                 Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => desc = self.set(f, t, &mut o),
                 Func::GetFmuState => {
                     let null = self.rng.chance(0.04);
-                    let (init, what, own) = if self.rng.chance(0.6) { (0, "NULL".to_string(), false) } else { self.state_arg(t, 0.5) };
+                    let (init, what, own) =
+                        if self.rng.chance(0.6) { (0, "NULL".to_string(), false) } else { self.state_arg(t, 0.5) };
                     let mut s = init as Fmi2FmuState;
-                    desc = format!("fmi2GetFMUstate({l}, {})", if null { "NULL".to_string() } else { format!("&{what}") });
+                    desc =
+                        format!("fmi2GetFMUstate({l}, {})", if null { "NULL".to_string() } else { format!("&{what}") });
                     o.invalid_if(null, "FMUstate is NULL");
                     o.invalid_if(init != 0 && !own, "*FMUstate is not an open state of this instance");
                     let p: *mut Fmi2FmuState = if null { ptr::null_mut() } else { &mut s };
@@ -1347,7 +1439,11 @@ impl Fuzzer {
                             o.problem("FMU state not overwritten in place", format!("{init:#x} became {h:#x}"));
                         }
                         let from = t.live.map_or(String::new(), |i| self.insts[i].origin.clone());
-                        o.effects.push(Effect::Open(h, Some(t.snap), format!("taken at #{} from {}, whose state was {from}", self.index, t.label)));
+                        o.effects.push(Effect::Open(
+                            h,
+                            Some(t.snap),
+                            format!("taken at #{} from {}, whose state was {from}", self.index, t.label),
+                        ));
                     } else if h != init {
                         o.problem("refused call wrote its output", format!("*FMUstate {init:#x} became {h:#x}"));
                     }
@@ -1365,9 +1461,13 @@ impl Fuzzer {
                 }
                 Func::FreeFmuState => {
                     let null = self.rng.chance(0.04);
-                    let (init, what, own) = if self.rng.chance(0.15) { (0, "NULL".into(), false) } else { self.state_arg(t, 0.7) };
+                    let (init, what, own) =
+                        if self.rng.chance(0.15) { (0, "NULL".into(), false) } else { self.state_arg(t, 0.7) };
                     let mut s = init as Fmi2FmuState;
-                    desc = format!("fmi2FreeFMUstate({l}, {})", if null { "NULL".to_string() } else { format!("&{what}") });
+                    desc = format!(
+                        "fmi2FreeFMUstate({l}, {})",
+                        if null { "NULL".to_string() } else { format!("&{what}") }
+                    );
                     o.invalid_if(null, "FMUstate is NULL");
                     o.invalid_if(init != 0 && !own, "*FMUstate is not an open state of this instance");
                     let p: *mut Fmi2FmuState = if null { ptr::null_mut() } else { &mut s };
@@ -1378,7 +1478,10 @@ impl Fuzzer {
                         }
                         o.effects.push(Effect::Close(init));
                     } else if !o.ok() && s as usize != init {
-                        o.problem("refused call wrote its output", format!("*FMUstate {init:#x} became {:#x}", s as usize));
+                        o.problem(
+                            "refused call wrote its output",
+                            format!("*FMUstate {init:#x} became {:#x}", s as usize),
+                        );
                     }
                 }
                 Func::SerializedFmuStateSize => {
@@ -1407,7 +1510,8 @@ impl Fuzzer {
                 }
                 Func::NewDiscreteStates => {
                     let null = self.rng.chance(0.05);
-                    let mut info = Fmi2EventInfo { new_discrete_states_needed: 7, terminate_simulation: 7, ..Default::default() };
+                    let mut info =
+                        Fmi2EventInfo { new_discrete_states_needed: 7, terminate_simulation: 7, ..Default::default() };
                     desc = format!("fmi2NewDiscreteStates({l}, {})", if null { "NULL" } else { "&eventInfo" });
                     o.invalid_if(null, "eventInfo is NULL");
                     let p: *mut Fmi2EventInfo = if null { ptr::null_mut() } else { &mut info };
@@ -1466,7 +1570,8 @@ impl Fuzzer {
                     for (k, xk) in x.iter_mut().enumerate() {
                         let base = now.as_ref().and_then(|n| n.get(k).copied()).unwrap_or(0.0);
                         let var = meta.states.get(k).and_then(|&r| meta.var(BaseType::Real, r));
-                        let (lo, hi) = (var.and_then(|v| v.min).unwrap_or(-200.0), var.and_then(|v| v.max).unwrap_or(200.0));
+                        let (lo, hi) =
+                            (var.and_then(|v| v.min).unwrap_or(-200.0), var.and_then(|v| v.max).unwrap_or(200.0));
                         let r = self.rng.f();
                         *xk = if wide && r < 0.6 {
                             self.rng.range(lo, hi)
@@ -1515,29 +1620,46 @@ impl Fuzzer {
                     desc = format!("fmi2CancelStep({l})");
                     o.status = Some(self.ffi(&desc, || fmi2CancelStep(c)));
                 }
-                Func::GetStatus | Func::GetRealStatus | Func::GetIntegerStatus | Func::GetBooleanStatus | Func::GetStringStatus => {
-                    let kind: c_int = if self.rng.chance(0.8) { self.rng.below(4) as c_int } else { self.rng.pick(&[4, 5, -1, c_int::MIN, c_int::MAX]) };
+                Func::GetStatus
+                | Func::GetRealStatus
+                | Func::GetIntegerStatus
+                | Func::GetBooleanStatus
+                | Func::GetStringStatus => {
+                    let kind: c_int = if self.rng.chance(0.8) {
+                        self.rng.below(4) as c_int
+                    } else {
+                        self.rng.pick(&[4, 5, -1, c_int::MIN, c_int::MAX])
+                    };
                     let null = self.rng.chance(0.05);
                     desc = format!("{}({l}, kind={kind}, {})", f.name(), if null { "NULL" } else { "&value" });
                     o.invalid_if(!(0..=3).contains(&kind), format!("status kind {kind} is not an fmi2StatusKind"));
                     o.invalid_if(null, "value is NULL");
-                    let (mut st, mut re, mut int, mut b, mut s) = (SENTINEL_I32, f64::from_bits(SENTINEL), SENTINEL_I32, SENTINEL_I32, 0x13 as Fmi2String);
+                    let (mut st, mut re, mut int, mut b, mut s) =
+                        (SENTINEL_I32, f64::from_bits(SENTINEL), SENTINEL_I32, SENTINEL_I32, 0x13 as Fmi2String);
                     o.status = Some(self.ffi(&desc, || match f {
                         Func::GetStatus => fmi2GetStatus(c, kind, if null { ptr::null_mut() } else { &mut st }),
                         Func::GetRealStatus => fmi2GetRealStatus(c, kind, if null { ptr::null_mut() } else { &mut re }),
-                        Func::GetIntegerStatus => fmi2GetIntegerStatus(c, kind, if null { ptr::null_mut() } else { &mut int }),
-                        Func::GetBooleanStatus => fmi2GetBooleanStatus(c, kind, if null { ptr::null_mut() } else { &mut b }),
+                        Func::GetIntegerStatus => {
+                            fmi2GetIntegerStatus(c, kind, if null { ptr::null_mut() } else { &mut int })
+                        }
+                        Func::GetBooleanStatus => {
+                            fmi2GetBooleanStatus(c, kind, if null { ptr::null_mut() } else { &mut b })
+                        }
                         _ => fmi2GetStringStatus(c, kind, if null { ptr::null_mut() } else { &mut s }),
                     }));
                     if o.ok() {
                         match f {
-                            Func::GetRealStatus if !(re.is_finite() && re == t.snap.time) => {
-                                o.problem("wrong fmi2LastSuccessfulTime", format!("{re:e}, the time is {:e}", t.snap.time))
+                            Func::GetRealStatus if !(re.is_finite() && re == t.snap.time) => o.problem(
+                                "wrong fmi2LastSuccessfulTime",
+                                format!("{re:e}, the time is {:e}", t.snap.time),
+                            ),
+                            Func::GetBooleanStatus if !matches!(b, 0 | 1) => {
+                                o.problem("boolean status not written", format!("{b}"))
                             }
-                            Func::GetBooleanStatus if !matches!(b, 0 | 1) => o.problem("boolean status not written", format!("{b}")),
                             _ => {}
                         }
-                    } else if re.to_bits() != SENTINEL || b != SENTINEL_I32 || st != SENTINEL_I32 || int != SENTINEL_I32 {
+                    } else if re.to_bits() != SENTINEL || b != SENTINEL_I32 || st != SENTINEL_I32 || int != SENTINEL_I32
+                    {
                         o.problem("refused call wrote its output", "");
                     }
                 }
@@ -1562,7 +1684,10 @@ impl Fuzzer {
         if o.ok() {
             if let Some(k) = v.iter().position(|x| !x.is_finite()) {
                 let what = if v[k].to_bits() == SENTINEL { "not written".to_string() } else { format!("{:e}", v[k]) };
-                o.problem("getter returned fmi2OK with a non-finite value", format!("element {k} of {}: {what}", v.len()));
+                o.problem(
+                    "getter returned fmi2OK with a non-finite value",
+                    format!("element {k} of {}: {what}", v.len()),
+                );
             }
         } else if v.iter().any(|x| x.to_bits() != SENTINEL) {
             o.problem("refused call wrote its output", fv(v));
@@ -1584,7 +1709,8 @@ impl Fuzzer {
             4 => (long.as_ptr(), "\"xxx…\" (5000 bytes)".into()),
             _ => (cname.as_ptr(), format!("{name:?}")),
         };
-        let kind: c_int = if self.rng.chance(0.92) { self.rng.below(2) as c_int } else { self.rng.pick(&[2, -1, 7, c_int::MIN]) };
+        let kind: c_int =
+            if self.rng.chance(0.92) { self.rng.below(2) as c_int } else { self.rng.pick(&[2, -1, 7, c_int::MIN]) };
         let bad_guid = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
         let other = CString::new(meta.info.guid.to_uppercase()).unwrap();
         let (guid_p, guid_d): (*const c_char, String) = match self.rng.below(100) {
@@ -1619,7 +1745,10 @@ impl Fuzzer {
         let log = LOG.with(|l| l.borrow().msgs.iter().filter(|m| m.env == env && m.status == 3).count());
         if !o.invalid.is_empty() {
             if !c.is_null() {
-                o.problem("clearly invalid call accepted", format!("returned {:#x}: {}", c as usize, o.invalid.join("; ")));
+                o.problem(
+                    "clearly invalid call accepted",
+                    format!("returned {:#x}: {}", c as usize, o.invalid.join("; ")),
+                );
                 fmi2FreeInstance(c);
             } else if r >= 3 && log == 0 {
                 o.problem("refused fmi2Instantiate without a log message", o.invalid.join("; "));
@@ -1640,11 +1769,22 @@ impl Fuzzer {
             c,
             m,
             kind,
-            name: if name_p == cname.as_ptr() { name } else if name_p == empty.as_ptr() { String::new() } else { "x".repeat(5000) },
+            name: if name_p == cname.as_ptr() {
+                name
+            } else if name_p == empty.as_ptr() {
+                String::new()
+            } else {
+                "x".repeat(5000)
+            },
             snap: Snap { state: State::Instantiated, time: 0.0, stop: None },
             logging_on: on,
             silenced: false,
-            log: meta.info.log_categories.iter().map(|c| on || matches!(*c, "logStatusError" | "logStatusFatal")).collect(),
+            log: meta
+                .info
+                .log_categories
+                .iter()
+                .map(|c| on || matches!(*c, "logStatusError" | "logStatusFatal"))
+                .collect(),
             open: Vec::new(),
             origin: format!("instantiated at #{}", self.index),
             history: VecDeque::new(),
@@ -1670,7 +1810,12 @@ impl Fuzzer {
         let vr = self.vrs(valid, &meta.reals, n, 0.9);
         let (null_vr, null_v) = (self.rng.chance(0.03), self.rng.chance(0.03));
         let l = &t.label;
-        let desc = format!("{}({l}, vr={}, n={n}, value={})", f.name(), arr(null_vr, uv(&vr)), if null_v { "NULL" } else { "buffer" });
+        let desc = format!(
+            "{}({l}, vr={}, n={n}, value={})",
+            f.name(),
+            arr(null_vr, uv(&vr)),
+            if null_v { "NULL" } else { "buffer" }
+        );
         o.invalid_if(null_vr && n > 0, "vr is NULL with n > 0");
         o.invalid_if(null_v && n > 0, "value is NULL with n > 0");
         if let Some(&bad) = vr.iter().find(|&&r| meta.var(base, r).is_none()) {
@@ -1687,7 +1832,13 @@ impl Fuzzer {
             BaseType::Integer | BaseType::Boolean => {
                 let mut v = vec![SENTINEL_I32; n];
                 let p = mut_or_null(null_v, &mut v);
-                o.status = Some(self.ffi(&desc, || if base == BaseType::Integer { fmi2GetInteger(c, vp, n, p) } else { fmi2GetBoolean(c, vp, n, p) }));
+                o.status = Some(self.ffi(&desc, || {
+                    if base == BaseType::Integer {
+                        fmi2GetInteger(c, vp, n, p)
+                    } else {
+                        fmi2GetBoolean(c, vp, n, p)
+                    }
+                }));
                 if o.ok() && v.contains(&SENTINEL_I32) {
                     o.problem("getter returned fmi2OK without writing", uv(&v));
                 }
@@ -1716,7 +1867,8 @@ impl Fuzzer {
         };
         let n = self.rng.count(meta.reals.len());
         // Mostly inputs, then anything.
-        let pool: Vec<u32> = if base == BaseType::Real && self.rng.chance(0.6) { meta.inputs.clone() } else { meta.reals.clone() };
+        let pool: Vec<u32> =
+            if base == BaseType::Real && self.rng.chance(0.6) { meta.inputs.clone() } else { meta.reals.clone() };
         let valid: &[u32] = match base {
             BaseType::Real => &pool,
             BaseType::Integer => &meta.ints,
@@ -1731,7 +1883,14 @@ impl Fuzzer {
             o.invalid.push(format!("value reference {} is no {base:?} variable's", vr[k]));
         }
         if let Some(v) = vars.iter().flatten().find(|v| !settable(t.snap.state, v)) {
-            o.invalid.push(format!("{} ({:?}, {:?}, initial {:?}) cannot be set in state {}", v.name, v.causality, v.variability, v.initial, t.snap.state.name()));
+            o.invalid.push(format!(
+                "{} ({:?}, {:?}, initial {:?}) cannot be set in state {}",
+                v.name,
+                v.causality,
+                v.variability,
+                v.initial,
+                t.snap.state.name()
+            ));
         }
         let (c, l) = (t.c, &t.label);
         let vp = ptr_or_null(null_vr, &vr);
@@ -1745,26 +1904,48 @@ impl Fuzzer {
                     for (var, &x) in vars.iter().zip(&v) {
                         if let Some(var) = var {
                             if var.causality != Causality::Parameter && var.out_of_range(x).is_some() {
-                                o.invalid.push(format!("{} = {x:e} is outside [{:?}, {:?}]", var.name, var.min, var.max));
+                                o.invalid
+                                    .push(format!("{} = {x:e} is outside [{:?}, {:?}]", var.name, var.min, var.max));
                             }
                         }
                     }
                 }
-                let desc = format!("fmi2SetReal({l}, vr={}, n={n}, value={})", arr(null_vr, uv(&vr)), arr(null_v, fv(&v)));
+                let desc =
+                    format!("fmi2SetReal({l}, vr={}, n={n}, value={})", arr(null_vr, uv(&vr)), arr(null_v, fv(&v)));
                 o.status = Some(self.ffi(&desc, || fmi2SetReal(c, vp, n, ptr_or_null(null_v, &v))));
                 desc
             }
             BaseType::Integer | BaseType::Boolean => {
-                let v: Vec<i32> = (0..n).map(|_| if self.rng.chance(0.85) { 1 + self.rng.below(4) as i32 } else { self.rng.pick(&[0, -1, 5, 99, i32::MIN, i32::MAX]) }).collect();
-                let desc = format!("{}({l}, vr={}, n={n}, value={})", f.name(), arr(null_vr, uv(&vr)), arr(null_v, uv(&v)));
+                let v: Vec<i32> = (0..n)
+                    .map(|_| {
+                        if self.rng.chance(0.85) {
+                            1 + self.rng.below(4) as i32
+                        } else {
+                            self.rng.pick(&[0, -1, 5, 99, i32::MIN, i32::MAX])
+                        }
+                    })
+                    .collect();
+                let desc =
+                    format!("{}({l}, vr={}, n={n}, value={})", f.name(), arr(null_vr, uv(&vr)), arr(null_v, uv(&v)));
                 let p = ptr_or_null(null_v, &v);
-                o.status = Some(self.ffi(&desc, || if base == BaseType::Integer { fmi2SetInteger(c, vp, n, p) } else { fmi2SetBoolean(c, vp, n, p) }));
+                o.status = Some(self.ffi(&desc, || {
+                    if base == BaseType::Integer {
+                        fmi2SetInteger(c, vp, n, p)
+                    } else {
+                        fmi2SetBoolean(c, vp, n, p)
+                    }
+                }));
                 desc
             }
             _ => {
                 let s = CString::new("fuzz").unwrap();
-                let v: Vec<Fmi2String> = (0..n).map(|_| if self.rng.chance(0.8) { s.as_ptr() } else { ptr::null() }).collect();
-                let desc = format!("fmi2SetString({l}, vr={}, n={n}, value={})", arr(null_vr, uv(&vr)), if null_v { "NULL" } else { "strings" });
+                let v: Vec<Fmi2String> =
+                    (0..n).map(|_| if self.rng.chance(0.8) { s.as_ptr() } else { ptr::null() }).collect();
+                let desc = format!(
+                    "fmi2SetString({l}, vr={}, n={n}, value={})",
+                    arr(null_vr, uv(&vr)),
+                    if null_v { "NULL" } else { "strings" }
+                );
                 o.status = Some(self.ffi(&desc, || fmi2SetString(c, vp, n, ptr_or_null(null_v, &v))));
                 desc
             }
@@ -1789,16 +1970,29 @@ impl Fuzzer {
             _ => (needed, true),
         };
         let mut buf = vec![SENTINEL_BYTE; size];
-        let desc = format!("fmi2SerializeFMUstate({}, {what}, {}, size={size})", t.label, if null { "NULL" } else { "buffer" });
+        let desc = format!(
+            "fmi2SerializeFMUstate({}, {what}, {}, size={size})",
+            t.label,
+            if null { "NULL" } else { "buffer" }
+        );
         o.invalid_if(!own, "FMUstate is not an open state of this instance");
         o.invalid_if(null && size > 0, "serializedState is NULL with size > 0");
-        o.invalid_if(own && size < needed, format!("size = {size} is below the {needed} bytes fmi2SerializedFMUstateSize gave"));
+        o.invalid_if(
+            own && size < needed,
+            format!("size = {size} is below the {needed} bytes fmi2SerializedFMUstateSize gave"),
+        );
         let p = mut_or_null(null, &mut buf) as *mut Fmi2Byte;
         o.status = Some(self.ffi(&desc, || fmi2SerializeFMUstate(c, h as Fmi2FmuState, p, size)));
         if o.ok() && !null && size >= needed {
             let blob = buf[..needed].to_vec();
-            if blob[..8] != MAGIC[..] || blob[8..12] != FORMAT_VERSION.to_le_bytes() || blob[12..20] != (needed as u64).to_le_bytes() {
-                o.problem("serialized state has a wrong header", format!("{:02x?}", &blob[..HEADER_LEN.min(blob.len())]));
+            if blob[..8] != MAGIC[..]
+                || blob[8..12] != FORMAT_VERSION.to_le_bytes()
+                || blob[12..20] != (needed as u64).to_le_bytes()
+            {
+                o.problem(
+                    "serialized state has a wrong header",
+                    format!("{:02x?}", &blob[..HEADER_LEN.min(blob.len())]),
+                );
             }
             if buf[needed..].iter().any(|&b| b != SENTINEL_BYTE) {
                 o.problem("fmi2SerializeFMUstate wrote past the serialized size", "");
@@ -1824,7 +2018,8 @@ impl Fuzzer {
     /// A blob to deserialize into `t`: (bytes, description, clearly invalid why, what it
     /// holds if it is unedited, where it came from).
     fn blob_for(&mut self, t: &Tgt) -> (Vec<u8>, String, Vec<String>, Option<Snap>, String) {
-        let own: Vec<usize> = (0..self.blobs.len()).filter(|&k| self.blobs[k].m == t.m && self.blobs[k].kind == t.kind).collect();
+        let own: Vec<usize> =
+            (0..self.blobs.len()).filter(|&k| self.blobs[k].m == t.m && self.blobs[k].kind == t.kind).collect();
         if self.blobs.is_empty() || self.rng.chance(0.02) {
             let n = self.rng.below(80);
             let mut b: Vec<u8> = (0..n).map(|_| self.rng.below(256) as u8).collect();
@@ -1833,17 +2028,28 @@ impl Fuzzer {
             }
             return (b, format!("{n} random bytes"), vec!["random bytes".into()], None, String::new());
         }
-        let k = if !own.is_empty() && self.rng.chance(0.8) { self.rng.pick(&own) } else { self.rng.below(self.blobs.len()) };
-        let (mut b, bm, bkind, snap) = (self.blobs[k].bytes.clone(), self.blobs[k].m, self.blobs[k].kind, self.blobs[k].snap);
+        let k = if !own.is_empty() && self.rng.chance(0.8) {
+            self.rng.pick(&own)
+        } else {
+            self.rng.below(self.blobs.len())
+        };
+        let (mut b, bm, bkind, snap) =
+            (self.blobs[k].bytes.clone(), self.blobs[k].m, self.blobs[k].kind, self.blobs[k].snap);
         let from = self.blobs[k].origin.clone();
         let meta: &'static Meta = &self.metas[bm];
         let mut invalid = Vec::new();
-        let origin = format!("blob of {} {} ({} bytes)", meta.info.model_identifier, if bkind == 0 { "ME" } else { "CS" }, b.len());
+        let origin = format!(
+            "blob of {} {} ({} bytes)",
+            meta.info.model_identifier,
+            if bkind == 0 { "ME" } else { "CS" },
+            b.len()
+        );
         if bm != t.m {
             invalid.push(format!("a {origin}"));
         }
         // The fmuType byte, after the model identifier and the GUID: an edit may change it.
-        let type_at = fields(&b, meta.info.variables.len(), meta.nx, meta.nu).and_then(|fs| fs.iter().find(|f| f.kind == FieldKind::Type).map(|f| f.off));
+        let type_at = fields(&b, meta.info.variables.len(), meta.nx, meta.nu)
+            .and_then(|fs| fs.iter().find(|f| f.kind == FieldKind::Type).map(|f| f.off));
         let foreign_type = |b: &[u8], invalid: &mut Vec<String>| {
             if let Some(k) = type_at.filter(|&k| k < b.len()) {
                 if b[k] as i32 != t.kind {
@@ -1887,10 +2093,18 @@ impl Fuzzer {
                     let fd = self.rng.pick(&fs);
                     let what = self.edit_field(&mut b, &fd, &mut invalid, t.kind);
                     reseal(&mut b);
-                    format!("{}[{}] := {what}, re-sealed", fd.name, if fd.index == usize::MAX { "count".to_string() } else { fd.index.to_string() })
+                    format!(
+                        "{}[{}] := {what}, re-sealed",
+                        fd.name,
+                        if fd.index == usize::MAX { "count".to_string() } else { fd.index.to_string() }
+                    )
                 }
                 None => {
-                    self.note("layout", "the serialized state's layout is not format 4's as this test knows it: field edits are off".into());
+                    self.note(
+                        "layout",
+                        "the serialized state's layout is not format 4's as this test knows it: field edits are off"
+                            .into(),
+                    );
                     foreign_type(&b, &mut invalid);
                     return (b, origin, invalid, Some(snap), from);
                 }
@@ -1924,7 +2138,9 @@ impl Fuzzer {
                 let new = self.rng.pick(&codes);
                 match STATES.iter().find(|s| **s as u16 == new) {
                     None => invalid.push(format!("instance state code {new} is unknown")),
-                    Some(s @ (State::StartAndEnd | State::Fatal)) => invalid.push(format!("instance state {} cannot be restored", s.name())),
+                    Some(s @ (State::StartAndEnd | State::Fatal)) => {
+                        invalid.push(format!("instance state {} cannot be restored", s.name()))
+                    }
                     // The states an instance of this FMU can be in: its interface's, without
                     // stepInProgress (fmi2DoStep is synchronous), stepFailed, stepCanceled and
                     // error (a refused call keeps the state).
@@ -1957,7 +2173,16 @@ impl Fuzzer {
                 let new = if self.rng.chance(0.5) {
                     self.rng.pick(&SPECIAL)
                 } else {
-                    self.rng.pick(&[old * (1.0 + 1e-9), -old, old * 10.0, 150.5, 20.5, 1.0e4 + 1.0, 1.0 - 1e-12, old + 1.0])
+                    self.rng.pick(&[
+                        old * (1.0 + 1e-9),
+                        -old,
+                        old * 10.0,
+                        150.5,
+                        20.5,
+                        1.0e4 + 1.0,
+                        1.0 - 1e-12,
+                        old + 1.0,
+                    ])
                 };
                 let flagged = match fd.kind {
                     FieldKind::Optional { flag } => b[flag] == 1,
@@ -1977,7 +2202,13 @@ impl Fuzzer {
 
     fn reachable(kind: i32) -> &'static [State] {
         if kind == 0 {
-            &[State::Instantiated, State::InitializationMode, State::EventMode, State::ContinuousTimeMode, State::Terminated]
+            &[
+                State::Instantiated,
+                State::InitializationMode,
+                State::EventMode,
+                State::ContinuousTimeMode,
+                State::Terminated,
+            ]
         } else {
             &[State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated]
         }
@@ -1988,7 +2219,8 @@ impl Fuzzer {
         let origin = format!("deserialized at #{} from a {what} ({from})", self.index);
         let null_bytes = self.rng.chance(0.03) && !b.is_empty();
         let null_state = self.rng.chance(0.03);
-        let (init, swhat, own) = if self.rng.chance(0.8) { (0, "NULL".to_string(), false) } else { self.state_arg(t, 0.75) };
+        let (init, swhat, own) =
+            if self.rng.chance(0.8) { (0, "NULL".to_string(), false) } else { self.state_arg(t, 0.75) };
         let mut s = init as Fmi2FmuState;
         let desc = format!(
             "fmi2DeSerializeFMUstate({}, {}, size={}, {})",
@@ -2045,9 +2277,30 @@ impl Fuzzer {
     unsafe fn directional(&mut self, t: &Tgt, o: &mut Outcome) -> String {
         let meta: &'static Meta = &self.metas[t.m];
         let (nu, nk) = (self.rng.count(20), self.rng.count(20));
-        let unknown: Vec<u32> = (0..nu).map(|_| self.vr_from(&[(meta.outputs.as_slice(), 0.4), (meta.derivatives.as_slice(), 0.3), (meta.states.as_slice(), 0.15), (meta.others.as_slice(), 0.05), (meta.inputs.as_slice(), 0.05)])).collect();
-        let known: Vec<u32> = (0..nk).map(|_| self.vr_from(&[(meta.states.as_slice(), 0.45), (meta.inputs.as_slice(), 0.4), (meta.outputs.as_slice(), 0.05), (meta.others.as_slice(), 0.05)])).collect();
-        let dv: Vec<f64> = (0..nk).map(|_| if self.rng.chance(0.93) { self.rng.range(-1.0, 1.0) } else { self.rng.pick(&SPECIAL) }).collect();
+        let unknown: Vec<u32> = (0..nu)
+            .map(|_| {
+                self.vr_from(&[
+                    (meta.outputs.as_slice(), 0.4),
+                    (meta.derivatives.as_slice(), 0.3),
+                    (meta.states.as_slice(), 0.15),
+                    (meta.others.as_slice(), 0.05),
+                    (meta.inputs.as_slice(), 0.05),
+                ])
+            })
+            .collect();
+        let known: Vec<u32> = (0..nk)
+            .map(|_| {
+                self.vr_from(&[
+                    (meta.states.as_slice(), 0.45),
+                    (meta.inputs.as_slice(), 0.4),
+                    (meta.outputs.as_slice(), 0.05),
+                    (meta.others.as_slice(), 0.05),
+                ])
+            })
+            .collect();
+        let dv: Vec<f64> = (0..nk)
+            .map(|_| if self.rng.chance(0.93) { self.rng.range(-1.0, 1.0) } else { self.rng.pick(&SPECIAL) })
+            .collect();
         let nulls: Vec<bool> = (0..4).map(|_| self.rng.chance(0.02)).collect();
         let mut du = vec![f64::from_bits(SENTINEL); nu];
         let desc = format!(
@@ -2065,11 +2318,18 @@ impl Fuzzer {
         }
         o.invalid_if(!nulls[2] && dv.iter().any(|x| !x.is_finite()), "a dvKnown is not finite");
         if t.snap.state != State::InitializationMode {
-            if let Some(&k) = known.iter().find(|&&r| meta.var(BaseType::Real, r).is_some() && !meta.states.contains(&r) && !meta.inputs.contains(&r)) {
+            if let Some(&k) = known.iter().find(|&&r| {
+                meta.var(BaseType::Real, r).is_some() && !meta.states.contains(&r) && !meta.inputs.contains(&r)
+            }) {
                 o.invalid.push(format!("known {k} is neither a state nor an input"));
             }
         }
-        let ps = (ptr_or_null(nulls[0], &unknown), ptr_or_null(nulls[1], &known), ptr_or_null(nulls[2], &dv), mut_or_null(nulls[3], &mut du));
+        let ps = (
+            ptr_or_null(nulls[0], &unknown),
+            ptr_or_null(nulls[1], &known),
+            ptr_or_null(nulls[2], &dv),
+            mut_or_null(nulls[3], &mut du),
+        );
         let c = t.c;
         o.status = Some(self.ffi(&desc, || fmi2GetDirectionalDerivative(c, ps.0, nu, ps.1, nk, ps.2, ps.3)));
         Self::check_out(o, &du);
@@ -2079,8 +2339,10 @@ impl Fuzzer {
     unsafe fn input_derivatives(&mut self, t: &Tgt, o: &mut Outcome) -> String {
         let meta: &'static Meta = &self.metas[t.m];
         let n = self.rng.count(meta.nu);
-        let vr: Vec<u32> = (0..n).map(|_| self.vr_from(&[(meta.inputs.as_slice(), 0.85), (meta.reals.as_slice(), 0.1)])).collect();
-        let order: Vec<i32> = (0..n).map(|_| if self.rng.chance(0.85) { 1 } else { self.rng.pick(&[0, 2, 3, -1, i32::MIN]) }).collect();
+        let vr: Vec<u32> =
+            (0..n).map(|_| self.vr_from(&[(meta.inputs.as_slice(), 0.85), (meta.reals.as_slice(), 0.1)])).collect();
+        let order: Vec<i32> =
+            (0..n).map(|_| if self.rng.chance(0.85) { 1 } else { self.rng.pick(&[0, 2, 3, -1, i32::MIN]) }).collect();
         let value: Vec<f64> = vr
             .iter()
             .map(|&r| {
@@ -2121,8 +2383,10 @@ impl Fuzzer {
     unsafe fn output_derivatives(&mut self, t: &Tgt, o: &mut Outcome) -> String {
         let meta: &'static Meta = &self.metas[t.m];
         let n = self.rng.count(meta.outputs.len());
-        let vr: Vec<u32> = (0..n).map(|_| self.vr_from(&[(meta.outputs.as_slice(), 0.85), (meta.reals.as_slice(), 0.1)])).collect();
-        let order: Vec<i32> = (0..n).map(|_| if self.rng.chance(0.88) { 1 } else { self.rng.pick(&[0, 2, -1, i32::MAX]) }).collect();
+        let vr: Vec<u32> =
+            (0..n).map(|_| self.vr_from(&[(meta.outputs.as_slice(), 0.85), (meta.reals.as_slice(), 0.1)])).collect();
+        let order: Vec<i32> =
+            (0..n).map(|_| if self.rng.chance(0.88) { 1 } else { self.rng.pick(&[0, 2, -1, i32::MAX]) }).collect();
         let nulls: Vec<bool> = (0..3).map(|_| self.rng.chance(0.02)).collect();
         let mut v = vec![f64::from_bits(SENTINEL); n];
         let desc = format!(
@@ -2136,7 +2400,10 @@ impl Fuzzer {
         if let Some(&bad) = vr.iter().find(|r| !meta.outputs.contains(r)) {
             o.invalid.push(format!("value reference {bad} is no output's"));
         }
-        o.invalid_if(!nulls[1] && order.iter().any(|&k| k != 1), "an order other than 1 (maxOutputDerivativeOrder = 1)");
+        o.invalid_if(
+            !nulls[1] && order.iter().any(|&k| k != 1),
+            "an order other than 1 (maxOutputDerivativeOrder = 1)",
+        );
         let c = t.c;
         let p = (ptr_or_null(nulls[0], &vr), ptr_or_null(nulls[1], &order), mut_or_null(nulls[2], &mut v));
         o.status = Some(self.ffi(&desc, || fmi2GetRealOutputDerivatives(c, p.0, n, p.1, p.2)));
@@ -2158,7 +2425,19 @@ impl Fuzzer {
         } else if r < 0.92 {
             self.rng.log_uniform(1e-9, 1e-3)
         } else if r < 0.95 {
-            self.rng.pick(&[0.0, -0.01, -1e-300, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e9, 1e20, MAX_COMMUNICATION_STEP * (1.0 + 1e-12), 61.0, f64::MAX])
+            self.rng.pick(&[
+                0.0,
+                -0.01,
+                -1e-300,
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                1e9,
+                1e20,
+                MAX_COMMUNICATION_STEP * (1.0 + 1e-12),
+                61.0,
+                f64::MAX,
+            ])
         } else if r < 0.9985 {
             self.rng.log_uniform(0.1, 2.0)
         } else if self.rng.chance(0.3) {
@@ -2167,11 +2446,18 @@ impl Fuzzer {
             self.rng.log_uniform(2.0, MAX_COMMUNICATION_STEP)
         };
         let prior = self.rng.pick(&[0, 1]);
-        let desc = format!("fmi2DoStep({}, currentCommunicationPoint={tt:e}, communicationStepSize={h:e}, {prior})", t.label);
+        let desc =
+            format!("fmi2DoStep({}, currentCommunicationPoint={tt:e}, communicationStepSize={h:e}, {prior})", t.label);
         o.invalid_if(!(h.is_finite() && h > 0.0), "the step size is not a finite number > 0");
-        o.invalid_if(h > MAX_COMMUNICATION_STEP, format!("the step size is above MAX_COMMUNICATION_STEP = {MAX_COMMUNICATION_STEP} s"));
+        o.invalid_if(
+            h > MAX_COMMUNICATION_STEP,
+            format!("the step size is above MAX_COMMUNICATION_STEP = {MAX_COMMUNICATION_STEP} s"),
+        );
         o.invalid_if(!tt.is_finite(), "the communication point is not finite");
-        o.invalid_if((tt - now).abs() > 1e-6 * now.abs().max(1.0), format!("the communication point is not the FMU's time {now:e}"));
+        o.invalid_if(
+            (tt - now).abs() > 1e-6 * now.abs().max(1.0),
+            format!("the communication point is not the FMU's time {now:e}"),
+        );
         if let Some(stop) = t.snap.stop {
             o.invalid_if(tt + h > stop + 1e-6 * stop.abs().max(1.0), format!("t + h passes stopTime = {stop:e}"));
         }
@@ -2192,7 +2478,12 @@ impl Fuzzer {
                 self.most_attempts = (attempts, bound);
             }
             if attempts > bound {
-                o.problem("fmi2DoStep exceeded its step budget", format!("{attempts} integrator attempts, the bound is {bound} (step_budget(h) + {ETDRK4_ATTEMPTS})"));
+                o.problem(
+                    "fmi2DoStep exceeded its step budget",
+                    format!(
+                        "{attempts} integrator attempts, the bound is {bound} (step_budget(h) + {ETDRK4_ATTEMPTS})"
+                    ),
+                );
             }
         }
         o.effects.push(Effect::Time(tt + h));
@@ -2237,7 +2528,8 @@ impl Fuzzer {
         );
         for (f, t) in Func::ALL.iter().zip(&self.tally) {
             let b = t.by_status;
-            let _ = write!(s, " {} {} {}/{}/{}/{};", f.name().trim_start_matches("fmi2"), t.calls, b[0], b[1], b[2], b[3]);
+            let _ =
+                write!(s, " {} {} {}/{}/{}/{};", f.name().trim_start_matches("fmi2"), t.calls, b[0], b[1], b[2], b[3]);
         }
         s
     }
@@ -2258,7 +2550,10 @@ impl Fuzzer {
             };
             if !reached {
                 let key = format!("coverage [{}]", f.name());
-                let text = format!("{key}: {} calls, none reached the expected result ({:?}): the generator misses it", t.calls, t.by_status);
+                let text = format!(
+                    "{key}: {} calls, none reached the expected result ({:?}): the generator misses it",
+                    t.calls, t.by_status
+                );
                 self.failures.push(Failure { key, count: 1, text });
             }
         }
@@ -2272,7 +2567,8 @@ impl Fuzzer {
             self.seed
         );
         for (k, x) in self.failures.iter().enumerate() {
-            let _ = writeln!(s, "\n[{}] ({} occurrence{}) {}", k + 1, x.count, if x.count == 1 { "" } else { "s" }, x.text);
+            let _ =
+                writeln!(s, "\n[{}] ({} occurrence{}) {}", k + 1, x.count, if x.count == 1 { "" } else { "s" }, x.text);
         }
         s
     }

@@ -58,7 +58,11 @@ fn at_rest_with_zero_inputs_nothing_moves() {
             }
         }
         let secs = r.trace.last().unwrap().0;
-        eprintln!("rest, h = {h:e}: {:.1} steps/s, {:.1} RHS/s", r.stats.steps as f64 / secs, r.stats.rhs_evals as f64 / secs);
+        eprintln!(
+            "rest, h = {h:e}: {:.1} steps/s, {:.1} RHS/s",
+            r.stats.steps as f64 / secs,
+            r.stats.rhs_evals as f64 / secs
+        );
     }
 }
 
@@ -85,7 +89,12 @@ fn braking_to_a_stop_then_holding_without_chatter() {
         }
         let x_end = held.last().unwrap().1[s::X];
         assert!((x_end - r.trace[stop].1[s::X]).abs() < 1e-3, "the car crept while held");
-        eprintln!("braking, h = {h:e}: stop at {t_stop:.3} s after {:.2} m; {} steps, {} rejected in all", r.trace[stop].1[s::X], r.stats.steps, r.stats.rejected);
+        eprintln!(
+            "braking, h = {h:e}: stop at {t_stop:.3} s after {:.2} m; {} steps, {} rejected in all",
+            r.trace[stop].1[s::X],
+            r.stats.steps,
+            r.stats.rejected
+        );
     }
     // The integrator's work over the held phase alone stays bounded: no chatter.
     let h = 1e-2;
@@ -178,7 +187,10 @@ fn drive_torque_below_rolling_resistance_does_not_creep() {
         for h in STEPS {
             let r = run(p, &u, at_rest(), span(h, 20.0), h, 1e-6);
             for (t, x) in &r.trace {
-                assert!(speed(x) <= 1e-6 && x[s::X].abs() <= 1e-6 && x[s::OMEGA_R].abs() <= 1e-6, "h = {h}, t = {t}: {x:?}");
+                assert!(
+                    speed(x) <= 1e-6 && x[s::X].abs() <= 1e-6 && x[s::OMEGA_R].abs() <= 1e-6,
+                    "h = {h}, t = {t}: {x:?}"
+                );
             }
         }
     }

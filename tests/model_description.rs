@@ -31,14 +31,22 @@ fn duplicate_value_reference_names_the_variable() {
 
 #[test]
 fn missing_start_of_a_parameter_names_it() {
-    let bad = XML.replacen(r#"<Real declaredType="Mass" start="1200" min="100""#, r#"<Real declaredType="Mass" min="100""#, 1);
+    let bad = XML.replacen(
+        r#"<Real declaredType="Mass" start="1200" min="100""#,
+        r#"<Real declaredType="Mass" min="100""#,
+        1,
+    );
     let e = err(&bad);
     assert!(e.contains("'m'") && e.contains("start"), "{e}");
 }
 
 #[test]
 fn unknown_type_names_the_variable() {
-    let bad = XML.replacen(r#"<Real declaredType="Mass" start="1200" min="100" max="50000" nominal="1500"/>"#, r#"<Float64 start="1200"/>"#, 1);
+    let bad = XML.replacen(
+        r#"<Real declaredType="Mass" start="1200" min="100" max="50000" nominal="1500"/>"#,
+        r#"<Float64 start="1200"/>"#,
+        1,
+    );
     let e = err(&bad);
     assert!(e.contains("'m'") && e.contains("unknown type"), "{e}");
     let bad = XML.replacen(r#"declaredType="Mass""#, r#"declaredType="Weight""#, 1);

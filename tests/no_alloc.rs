@@ -40,7 +40,10 @@ unsafe extern "C" fn quiet(_: *mut c_void, _: Fmi2String, _: i32, _: Fmi2String,
 #[test]
 fn stepping_and_model_exchange_evaluations_do_not_allocate() {
     let logger: Fmi2CallbackLogger = unsafe {
-        std::mem::transmute::<unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String), Fmi2CallbackLogger>(quiet)
+        std::mem::transmute::<
+            unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String),
+            Fmi2CallbackLogger,
+        >(quiet)
     };
     let cb = Fmi2CallbackFunctions {
         logger: Some(logger),

@@ -5,7 +5,9 @@
 use nalgebra::{SMatrix, SVector};
 use num_dual::DualSVec64;
 use vehicle_fmu::integrator::{OdeSystem, Rodas4};
-use vehicle_fmu::physics::double_track::{self as dt, chassis_accelerations, chassis_energy, s, FrameForces, Inputs, Params, N};
+use vehicle_fmu::physics::double_track::{
+    self as dt, chassis_accelerations, chassis_energy, s, FrameForces, Inputs, Params, N,
+};
 use vehicle_fmu::physics::single_track as st;
 use vehicle_fmu::physics::tire::{CombinedSlip, TireModel};
 
@@ -245,7 +247,12 @@ fn mirrored_steering_gives_mirrored_motion() {
             };
             let sign = if flip.contains(&i) { -1.0 } else { 1.0 };
             // Sums over the wheels run in mirrored order: rounding, then 1e-8 control.
-            assert!((xa[i] - sign * xb[j]).abs() <= 1e-9 * (1.0 + xa[i].abs()), "t = {t}, state {i}: {} vs {}", xa[i], xb[j]);
+            assert!(
+                (xa[i] - sign * xb[j]).abs() <= 1e-9 * (1.0 + xa[i].abs()),
+                "t = {t}, state {i}: {} vs {}",
+                xa[i],
+                xb[j]
+            );
         }
     }
 }
@@ -299,13 +306,23 @@ fn with_no_height_and_no_track_it_is_the_single_track_model() {
 #[test]
 fn every_tire_and_combined_slip_model_brakes_in_a_turn_within_friction() {
     let models = [TireModel::MagicFormula, TireModel::Hsri];
-    let methods = [CombinedSlip::None, CombinedSlip::FrictionEllipse, CombinedSlip::WeightingFunctions, CombinedSlip::TractionEllipse];
+    let methods = [
+        CombinedSlip::None,
+        CombinedSlip::FrictionEllipse,
+        CombinedSlip::WeightingFunctions,
+        CombinedSlip::TractionEllipse,
+    ];
     for model in models {
         for method in methods {
             let p = Params { tire_model: model, combined_slip: method, ..Default::default() };
             let u = |t: f64| {
                 let b = if t > 0.5 { 1200.0 } else { 0.0 };
-                Inputs { delta: [0.06, 0.06, 0.0, 0.0], tau_brake: [b, b, 0.6 * b, 0.6 * b], mu: [0.9; 4], ..Default::default() }
+                Inputs {
+                    delta: [0.06, 0.06, 0.0, 0.0],
+                    tau_brake: [b, b, 0.6 * b, 0.6 * b],
+                    mu: [0.9; 4],
+                    ..Default::default()
+                }
             };
             let x0 = dt::initial_state(&p, &u(0.0), 20.0, 0.0, 0.0, [0.0; 3], [0.0; 4]);
             let mut worst: f64 = 0.0;
@@ -320,7 +337,10 @@ fn every_tire_and_combined_slip_model_brakes_in_a_turn_within_friction() {
                 }
             }
             eprintln!("{model:?} + {method:?}: max |F| / (mu F_z) = {worst:.6}");
-            let bounded = !matches!((model, method), (TireModel::MagicFormula, CombinedSlip::None) | (_, CombinedSlip::WeightingFunctions));
+            let bounded = !matches!(
+                (model, method),
+                (TireModel::MagicFormula, CombinedSlip::None) | (_, CombinedSlip::WeightingFunctions)
+            );
             if bounded {
                 assert!(worst <= 1.0 + 1e-9, "{model:?} + {method:?}: {worst}");
             } else {
@@ -337,7 +357,8 @@ fn split_mu_braking_yaws_towards_the_high_mu_side() {
     // mu 1.0 on the left, 0.2 on the right: the left brakes pull harder, so the car
     // yaws left, i.e. r > 0 and psi > 0 (z up, y left).
     let p = Params::default();
-    let u = |_t: f64| Inputs { tau_brake: [1200.0, 1200.0, 700.0, 700.0], mu: [1.0, 0.2, 1.0, 0.2], ..Default::default() };
+    let u =
+        |_t: f64| Inputs { tau_brake: [1200.0, 1200.0, 700.0, 700.0], mu: [1.0, 0.2, 1.0, 0.2], ..Default::default() };
     let x0 = dt::initial_state(&p, &u(0.0), 20.0, 0.0, 0.0, [0.0; 3], [0.0; 4]);
     let trace = run(p, &u, x0, 1.0, 1e-6);
     let x = trace.last().unwrap().1;

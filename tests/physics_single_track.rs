@@ -32,7 +32,8 @@ fn mirrored_state_and_steering_give_exactly_mirrored_derivatives() {
     ];
     for x in states {
         for (df, dr, td, tb) in [(0.05, 0.0, 0.0, 0.0), (-0.1, 0.03, 300.0, 0.0), (0.02, -0.01, 0.0, 800.0)] {
-            let u = Inputs { delta_f: df, delta_r: dr, tau_drive_r: td, tau_brake_f: tb, mu: 0.8, ..Default::default() };
+            let u =
+                Inputs { delta_f: df, delta_r: dr, tau_drive_r: td, tau_brake_f: tb, mu: 0.8, ..Default::default() };
             let um = Inputs { delta_f: -df, delta_r: -dr, ..u };
             let (f, d) = rhs(&p, &u, &x);
             let (fm, dm) = rhs(&p, &um, &mirror(&x));
@@ -85,7 +86,8 @@ fn jacobian_at_straight_running_is_the_linear_bicycle_model() {
 #[test]
 fn jacobian_matches_central_differences_at_a_cornering_point() {
     let p = understeering();
-    let u = Inputs { delta_f: 0.04, delta_r: -0.01, tau_drive_r: 200.0, tau_brake_f: 100.0, mu: 0.9, ..Default::default() };
+    let u =
+        Inputs { delta_f: 0.04, delta_r: -0.01, tau_drive_r: 200.0, tau_brake_f: 100.0, mu: 0.9, ..Default::default() };
     let x = SVector::from([18.0, 0.3, 0.25, 54.0, 55.5, 1.0, 2.0, 0.3]);
     let sys = System { p, u };
     let (_, j) = sys.jacobian(&x);
@@ -106,7 +108,12 @@ fn jacobian_matches_central_differences_at_a_cornering_point() {
 
 /// Integrates the model with inputs held constant over 10 ms communication steps.
 fn run(p: Params, u: &dyn Fn(f64) -> Inputs, x0: [f64; N], t_end: f64, rtol: f64) -> (SVector<f64, N>, Rodas4<N>) {
-    let mut ig = Rodas4::<N> { rtol, atol: SVector::from(NOMINALS) * rtol, rtol_weight: SVector::from(RTOL_WEIGHTS), ..Default::default() };
+    let mut ig = Rodas4::<N> {
+        rtol,
+        atol: SVector::from(NOMINALS) * rtol,
+        rtol_weight: SVector::from(RTOL_WEIGHTS),
+        ..Default::default()
+    };
     let mut x = SVector::from(x0);
     let h = 0.01;
     let n = (t_end / h).round() as usize;

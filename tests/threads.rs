@@ -44,13 +44,26 @@ static MOST_ACTIVE: AtomicUsize = AtomicUsize::new(0);
 
 /// A logger with a fixed argument list: the FMU always passes exactly one argument after
 /// the format "%s" (as tests/common/mod.rs). It must not panic: it is called from C.
-unsafe extern "C" fn log_to_sink(env: *mut c_void, name: Fmi2String, status: i32, cat: Fmi2String, _fmt: Fmi2String, msg: Fmi2String) {
+unsafe extern "C" fn log_to_sink(
+    env: *mut c_void,
+    name: Fmi2String,
+    status: i32,
+    cat: Fmi2String,
+    _fmt: Fmi2String,
+    msg: Fmi2String,
+) {
     // SAFETY: env is the Sink of the Callbacks below, alive while its instances are.
     let sink = unsafe { &*(env as *const Sink) };
     if thread::current().id() != sink.owner {
         FOREIGN.fetch_add(1, Ordering::SeqCst);
     }
-    let text = |p: Fmi2String| if p.is_null() { "(null)".into() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() };
+    let text = |p: Fmi2String| {
+        if p.is_null() {
+            "(null)".into()
+        } else {
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
     let line = format!("{} {status} {} {}", text(name), text(cat), text(msg));
     sink.messages.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).push(line);
 }
@@ -66,7 +79,10 @@ impl Callbacks {
         let sink = Box::new(Sink { owner: thread::current().id(), messages: Mutex::new(Vec::new()) });
         // SAFETY: called with exactly one argument after the format, see log_to_sink.
         let logger: Fmi2CallbackLogger = unsafe {
-            std::mem::transmute::<unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String), Fmi2CallbackLogger>(log_to_sink)
+            std::mem::transmute::<
+                unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String),
+                Fmi2CallbackLogger,
+            >(log_to_sink)
         };
         let functions = Box::new(Fmi2CallbackFunctions {
             logger: Some(logger),
@@ -80,7 +96,9 @@ impl Callbacks {
 
     fn instantiate(&self, name: &str, kind: i32, guid: &str) -> Fmi2Component {
         let (name, guid) = (CString::new(name).unwrap(), CString::new(guid).unwrap());
-        let c = unsafe { fmi2Instantiate(name.as_ptr(), kind, guid.as_ptr(), c"file:///tmp".as_ptr(), &*self.functions, 0, 0) };
+        let c = unsafe {
+            fmi2Instantiate(name.as_ptr(), kind, guid.as_ptr(), c"file:///tmp".as_ptr(), &*self.functions, 0, 0)
+        };
         assert!(!c.is_null(), "fmi2Instantiate({name:?}): {:?}", self.messages().last());
         c
     }
@@ -104,7 +122,13 @@ impl Steer {
     fn at(self, t: f64) -> f64 {
         match self {
             Steer::Sine(a, f) => a * (2.0 * std::f64::consts::PI * f * t).sin(),
-            Steer::Step(a, t0) => if t >= t0 { a } else { 0.0 },
+            Steer::Step(a, t0) => {
+                if t >= t0 {
+                    a
+                } else {
+                    0.0
+                }
+            }
         }
     }
 }
@@ -116,8 +140,14 @@ struct Model {
     steering: &'static [u32],
 }
 
-const SINGLE: Model = Model { guid: st::GUID, variables: &st::VARIABLES, nx: st::STATES.len(), steering: &[st::vr::DELTA_F] };
-const DOUBLE: Model = Model { guid: dt::GUID, variables: &dt::VARIABLES, nx: dt::STATES.len(), steering: &[dt::vr::DELTA_FL, dt::vr::DELTA_FR] };
+const SINGLE: Model =
+    Model { guid: st::GUID, variables: &st::VARIABLES, nx: st::STATES.len(), steering: &[st::vr::DELTA_F] };
+const DOUBLE: Model = Model {
+    guid: dt::GUID,
+    variables: &dt::VARIABLES,
+    nx: dt::STATES.len(),
+    steering: &[dt::vr::DELTA_FL, dt::vr::DELTA_FR],
+};
 
 struct Maneuver {
     model: &'static Model,
@@ -171,7 +201,8 @@ fn run(i: usize, m: &Maneuver, churn: bool) -> Trace {
     let cb = Callbacks::new();
     let name = format!("maneuver{i}");
     let outs = outputs(m.model.variables);
-    let mut trace = Trace { outputs: Vec::with_capacity((STEPS + 1) * outs.len()), log: Vec::new(), handles: Vec::new() };
+    let mut trace =
+        Trace { outputs: Vec::with_capacity((STEPS + 1) * outs.len()), log: Vec::new(), handles: Vec::new() };
     let c = cb.instantiate(&name, m.kind, m.model.guid);
     unsafe {
         let categories = [c"logStep".as_ptr(), c"logCalls".as_ptr()];
@@ -245,7 +276,9 @@ fn run(i: usize, m: &Maneuver, churn: bool) -> Trace {
 /// The first difference of two traces of maneuver `i`, if any.
 fn difference(i: usize, m: &Maneuver, serial: &Trace, parallel: &Trace) -> Option<String> {
     let outs = outputs(m.model.variables);
-    if let Some(j) = (0..serial.outputs.len().max(parallel.outputs.len())).find(|&j| serial.outputs.get(j) != parallel.outputs.get(j)) {
+    if let Some(j) = (0..serial.outputs.len().max(parallel.outputs.len()))
+        .find(|&j| serial.outputs.get(j) != parallel.outputs.get(j))
+    {
         let (step, o) = (j / outs.len(), j % outs.len());
         let name = m.model.variables.iter().find(|v| v.vr == outs[o]).map_or("?", |v| v.name);
         let val = |t: &Trace| t.outputs.get(j).map(|&b| f64::from_bits(b));
@@ -256,7 +289,11 @@ fn difference(i: usize, m: &Maneuver, serial: &Trace, parallel: &Trace) -> Optio
         ));
     }
     if let Some(j) = (0..serial.log.len().max(parallel.log.len())).find(|&j| serial.log.get(j) != parallel.log.get(j)) {
-        return Some(format!("maneuver {i}: log message {j}: serial {:?}, parallel {:?}", serial.log.get(j), parallel.log.get(j)));
+        return Some(format!(
+            "maneuver {i}: log message {j}: serial {:?}, parallel {:?}",
+            serial.log.get(j),
+            parallel.log.get(j)
+        ));
     }
     None
 }
@@ -294,14 +331,21 @@ fn parallel_maneuvers_are_bit_identical_to_serial_ones() {
     for (i, (m, t)) in ms.iter().zip(&serial).enumerate() {
         let outs = outputs(m.model.variables);
         assert_eq!(t.outputs.len(), (STEPS + 1) * outs.len());
-        let r = outs.iter().position(|&v| m.model.variables.iter().any(|x| x.vr == v && x.name == "r")).expect("an output r");
+        let r = outs
+            .iter()
+            .position(|&v| m.model.variables.iter().any(|x| x.vr == v && x.name == "r"))
+            .expect("an output r");
         let max_r = (0..=STEPS).map(|k| f64::from_bits(t.outputs[k * outs.len() + r]).abs()).fold(0.0, f64::max);
         assert!(max_r > 1e-3 && max_r.is_finite(), "maneuver {i}: max |r| = {max_r}");
         assert!(t.log.len() > STEPS, "maneuver {i}: only {} log messages", t.log.len());
-        assert!(t.log.iter().all(|l| l.starts_with(&format!("maneuver{i} ")) || l.starts_with("throwaway ")), "maneuver {i}: a message of another instance");
+        assert!(
+            t.log.iter().all(|l| l.starts_with(&format!("maneuver{i} ")) || l.starts_with("throwaway ")),
+            "maneuver {i}: a message of another instance"
+        );
     }
 
-    let diffs: Vec<String> = ms.iter().enumerate().filter_map(|(i, m)| difference(i, m, &serial[i], &parallel[i])).collect();
+    let diffs: Vec<String> =
+        ms.iter().enumerate().filter_map(|(i, m)| difference(i, m, &serial[i], &parallel[i])).collect();
     assert!(diffs.is_empty(), "parallel runs differ from serial ones:\n{}", diffs.join("\n"));
 
     assert_eq!(FOREIGN.load(Ordering::SeqCst), 0, "log messages arrived on another thread than their instance's");

@@ -311,17 +311,13 @@ fn parse_start(base: BaseType, s: &str, name: &str) -> Result<f64, String> {
             other => Err(format!("variable '{name}': Boolean start '{other}' is not true/false")),
         },
         BaseType::String => Ok(f64::NAN),
-        _ => s
-            .trim()
-            .parse::<f64>()
-            .map_err(|_| format!("variable '{name}': start '{s}' is not a number")),
+        _ => s.trim().parse::<f64>().map_err(|_| format!("variable '{name}': start '{s}' is not a number")),
     }
 }
 
 /// Parse and check one model description. The error names the variable at fault.
 pub fn parse(xml: &str) -> Result<Checked, String> {
-    let raw: ModelDescription =
-        quick_xml::de::from_str(xml).map_err(|e| format!("malformed modelDescription: {e}"))?;
+    let raw: ModelDescription = quick_xml::de::from_str(xml).map_err(|e| format!("malformed modelDescription: {e}"))?;
     if raw.fmi_version != "2.0" {
         return Err(format!("fmiVersion is '{}', expected '2.0'", raw.fmi_version));
     }
@@ -341,11 +337,8 @@ pub fn parse(xml: &str) -> Result<Checked, String> {
     };
     let empty_types = TypeDefinitions::default();
     let types = raw.type_definitions.as_ref().unwrap_or(&empty_types);
-    let units: Vec<&str> = raw
-        .unit_definitions
-        .as_ref()
-        .map(|u| u.units.iter().map(|u| u.name.as_str()).collect())
-        .unwrap_or_default();
+    let units: Vec<&str> =
+        raw.unit_definitions.as_ref().map(|u| u.units.iter().map(|u| u.name.as_str()).collect()).unwrap_or_default();
 
     let mut variables = Vec::new();
     let mut seen_vr: Vec<(BaseType, u32, &str)> = Vec::new();
@@ -375,10 +368,7 @@ pub fn parse(xml: &str) -> Result<Checked, String> {
             }
             _ => return Err(format!("variable '{name}' declares more than one type element")),
         };
-        if let Some(&(_, _, other)) = seen_vr
-            .iter()
-            .find(|(b, vr, _)| *b == base_type && *vr == sv.value_reference)
-        {
+        if let Some(&(_, _, other)) = seen_vr.iter().find(|(b, vr, _)| *b == base_type && *vr == sv.value_reference) {
             return Err(format!(
                 "variable '{name}' has valueReference {} which '{other}' already uses",
                 sv.value_reference
@@ -386,8 +376,7 @@ pub fn parse(xml: &str) -> Result<Checked, String> {
         }
         seen_vr.push((base_type, sv.value_reference, name));
 
-        const CAUSALITIES: [&str; 6] =
-            ["parameter", "calculatedParameter", "input", "output", "local", "independent"];
+        const CAUSALITIES: [&str; 6] = ["parameter", "calculatedParameter", "input", "output", "local", "independent"];
         const VARIABILITIES: [&str; 5] = ["constant", "fixed", "tunable", "discrete", "continuous"];
         if !CAUSALITIES.contains(&sv.causality.as_str()) {
             return Err(format!("variable '{name}' has unknown causality '{}'", sv.causality));
@@ -398,10 +387,7 @@ pub fn parse(xml: &str) -> Result<Checked, String> {
         if sv.variability == "continuous" && base_type != BaseType::Real {
             return Err(format!("variable '{name}' is continuous but not Real"));
         }
-        let initial = sv
-            .initial
-            .clone()
-            .unwrap_or_else(|| default_initial(&sv.causality, &sv.variability).to_string());
+        let initial = sv.initial.clone().unwrap_or_else(|| default_initial(&sv.causality, &sv.variability).to_string());
         if !["", "exact", "approx", "calculated"].contains(&initial.as_str()) {
             return Err(format!("variable '{name}' has unknown initial '{initial}'"));
         }
@@ -411,7 +397,9 @@ pub fn parse(xml: &str) -> Result<Checked, String> {
         let mut items = Vec::new();
         if let Some(dt) = &attrs.declared_type {
             let st = types.simple_types.iter().find(|t| &t.name == dt).ok_or_else(|| {
-                format!("variable '{name}' has declaredType '{dt}', which TypeDefinitions does not define (unknown type)")
+                format!(
+                    "variable '{name}' has declaredType '{dt}', which TypeDefinitions does not define (unknown type)"
+                )
             })?;
             let matches = match base_type {
                 BaseType::Real => st.real.clone(),
@@ -493,16 +481,12 @@ pub fn parse(xml: &str) -> Result<Checked, String> {
     }
 
     // ModelStructure: every output is listed, and only outputs are.
-    let outputs: Vec<usize> = raw
-        .model_structure
-        .outputs
-        .as_ref()
-        .map(|o| o.unknowns.iter().map(|u| u.index).collect())
-        .unwrap_or_default();
+    let outputs: Vec<usize> =
+        raw.model_structure.outputs.as_ref().map(|o| o.unknowns.iter().map(|u| u.index).collect()).unwrap_or_default();
     for &i in &outputs {
-        let v = variables
-            .get(i.wrapping_sub(1))
-            .ok_or_else(|| format!("ModelStructure/Outputs lists index {i}, but there are only {} variables", variables.len()))?;
+        let v = variables.get(i.wrapping_sub(1)).ok_or_else(|| {
+            format!("ModelStructure/Outputs lists index {i}, but there are only {} variables", variables.len())
+        })?;
         if v.causality != "output" {
             return Err(format!("ModelStructure/Outputs lists '{}', which is not an output", v.name));
         }
@@ -526,9 +510,9 @@ pub fn parse(xml: &str) -> Result<Checked, String> {
         .map(|d| d.unknowns.iter().map(|u| u.index).collect())
         .unwrap_or_default();
     for &i in &derivatives {
-        let v = variables
-            .get(i.wrapping_sub(1))
-            .ok_or_else(|| format!("ModelStructure/Derivatives lists index {i}, but there are only {} variables", variables.len()))?;
+        let v = variables.get(i.wrapping_sub(1)).ok_or_else(|| {
+            format!("ModelStructure/Derivatives lists index {i}, but there are only {} variables", variables.len())
+        })?;
         if v.derivative.is_none() {
             return Err(format!("ModelStructure/Derivatives lists '{}', which has no derivative attribute", v.name));
         }
@@ -536,11 +520,17 @@ pub fn parse(xml: &str) -> Result<Checked, String> {
     for (i, v) in variables.iter().enumerate() {
         if let Some(d) = v.derivative {
             if !derivatives.contains(&(i + 1)) {
-                return Err(format!("'{}' is a state derivative (derivative=\"{d}\") missing from ModelStructure/Derivatives", v.name));
+                return Err(format!(
+                    "'{}' is a state derivative (derivative=\"{d}\") missing from ModelStructure/Derivatives",
+                    v.name
+                ));
             }
             let state = &variables[d - 1];
             if state.base_type != BaseType::Real || state.variability != "continuous" {
-                return Err(format!("'{}' is the derivative of '{}', which is not a continuous Real", v.name, state.name));
+                return Err(format!(
+                    "'{}' is the derivative of '{}', which is not a continuous Real",
+                    v.name, state.name
+                ));
             }
         }
     }
@@ -560,9 +550,7 @@ pub fn const_name(name: &str) -> String {
     if let Some(inner) = name.strip_prefix("der(").and_then(|n| n.strip_suffix(')')) {
         return format!("DER_{}", const_name(inner));
     }
-    name.chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_uppercase() } else { '_' })
-        .collect()
+    name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_uppercase() } else { '_' }).collect()
 }
 
 /// Upper-case names must stay distinct, or the generated constants would clash.

@@ -215,10 +215,22 @@ mod tests {
     fn each_interface_has_its_own_functions() {
         use super::super::types::FmuType::*;
         use Func::*;
-        for f in [DoStep, CancelStep, GetStatus, GetRealStatus, GetIntegerStatus, GetBooleanStatus, GetStringStatus, SetRealInputDerivatives, GetRealOutputDerivatives] {
+        for f in [
+            DoStep,
+            CancelStep,
+            GetStatus,
+            GetRealStatus,
+            GetIntegerStatus,
+            GetBooleanStatus,
+            GetStringStatus,
+            SetRealInputDerivatives,
+            GetRealOutputDerivatives,
+        ] {
             assert!(f.belongs_to(CoSimulation) && !f.belongs_to(ModelExchange), "{}", f.name());
         }
-        for f in [SetTime, SetContinuousStates, GetDerivatives, GetContinuousStates, EnterEventMode, CompletedIntegratorStep] {
+        for f in
+            [SetTime, SetContinuousStates, GetDerivatives, GetContinuousStates, EnterEventMode, CompletedIntegratorStep]
+        {
             assert!(f.belongs_to(ModelExchange) && !f.belongs_to(CoSimulation), "{}", f.name());
         }
         for f in [GetReal, SetReal, Terminate, GetFmuState, GetDirectionalDerivative, FreeInstance] {

@@ -118,7 +118,12 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 /// # Safety
 /// `categories` must point to `n` C strings when `n > 0`.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(c: Fmi2Component, logging_on: Fmi2Boolean, n: usize, categories: *const Fmi2String) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: Fmi2Component,
+    logging_on: Fmi2Boolean,
+    n: usize,
+    categories: *const Fmi2String,
+) -> Fmi2StatusC {
     let cats = slice(categories, n);
     boundary(c, Func::SetDebugLogging, |inst| {
         let Some(cats) = cats else { return null_arg(inst, Func::SetDebugLogging, "categories", n) };
@@ -152,11 +157,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let functions = functions.as_ref()?;
         let callback = functions.logger?;
         let logger = Logger { callback, env: functions.component_environment };
-        let name = if instance_name.is_null() {
-            None
-        } else {
-            Some(CStr::from_ptr(instance_name).to_owned())
-        };
+        let name = if instance_name.is_null() { None } else { Some(CStr::from_ptr(instance_name).to_owned()) };
         let log_name = name.clone().unwrap_or_else(|| CString::from(c"?"));
         let fail = |msg: String| {
             logger.emit(&log_name, Status::Error, "logStatusError", &format!("fmi2Instantiate: {msg}"));
@@ -168,14 +169,17 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         let guid = CStr::from_ptr(guid).to_string_lossy();
         let Some(info) = models::by_guid(&guid) else {
-            let known: Vec<String> = models::MODELS.iter().map(|m| format!("{} {}", m.model_identifier, m.guid)).collect();
+            let known: Vec<String> =
+                models::MODELS.iter().map(|m| format!("{} {}", m.model_identifier, m.guid)).collect();
             return fail(format!("GUID '{guid}' matches none of this binary's models ({})", known.join(", ")));
         };
         let fmu_type = match FmuType::from_c(fmu_type) {
             Some(FmuType::CoSimulation) if info.has_co_simulation => FmuType::CoSimulation,
             Some(FmuType::ModelExchange) if info.has_model_exchange => FmuType::ModelExchange,
             Some(t) => return fail(format!("{} does not implement {t:?}", info.model_identifier)),
-            None => return fail(format!("fmuType = {fmu_type} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)")),
+            None => {
+                return fail(format!("fmuType = {fmu_type} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"))
+            }
         };
         let resources = if resource_location.is_null() {
             String::new()
@@ -256,7 +260,12 @@ pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2StatusC {
 /// # Safety
 /// `vr` and `value` must point to `nvr` elements when `nvr > 0`.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut f64) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2GetReal(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut f64,
+) -> Fmi2StatusC {
     let (vrs, out) = (slice(vr, nvr), slice_mut(value, nvr));
     boundary(c, Func::GetReal, |inst| match (vrs, out) {
         (Some(vrs), Some(out)) => inst.get(Func::GetReal, BaseType::Real, vrs, out),
@@ -268,7 +277,12 @@ pub unsafe extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueRefer
 /// # Safety
 /// `vr` and `value` must point to `nvr` elements when `nvr > 0`.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Integer) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Integer,
+) -> Fmi2StatusC {
     let (vrs, out) = (slice(vr, nvr), slice_mut(value, nvr));
     boundary(c, Func::GetInteger, |inst| match (vrs, out) {
         (Some(vrs), Some(out)) => {
@@ -285,7 +299,12 @@ pub unsafe extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueRe
 /// # Safety
 /// `vr` and `value` must point to `nvr` elements when `nvr > 0`.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Boolean) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Boolean,
+) -> Fmi2StatusC {
     let (vrs, out) = (slice(vr, nvr), slice_mut(value, nvr));
     boundary(c, Func::GetBoolean, |inst| match (vrs, out) {
         (Some(vrs), Some(out)) => {
@@ -302,7 +321,12 @@ pub unsafe extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueRe
 /// # Safety
 /// `vr` and `value` must point to `nvr` elements when `nvr > 0`.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2GetString(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2String,
+) -> Fmi2StatusC {
     let (vrs, out) = (slice(vr, nvr), slice_mut(value, nvr));
     boundary(c, Func::GetString, |inst| match (vrs, out) {
         // No model has String variables: any value reference is unknown.
@@ -318,7 +342,12 @@ pub unsafe extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueRef
 /// # Safety
 /// `vr` and `value` must point to `nvr` elements when `nvr > 0`.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const f64) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2SetReal(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const f64,
+) -> Fmi2StatusC {
     let (vrs, vals) = (slice(vr, nvr), slice(value, nvr));
     boundary(c, Func::SetReal, |inst| match (vrs, vals) {
         (Some(vrs), Some(vals)) => inst.set(Func::SetReal, BaseType::Real, vrs, vals),
@@ -330,7 +359,12 @@ pub unsafe extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueRefer
 /// # Safety
 /// `vr` and `value` must point to `nvr` elements when `nvr > 0`.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Integer) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Integer,
+) -> Fmi2StatusC {
     let (vrs, vals) = (slice(vr, nvr), slice(value, nvr));
     boundary(c, Func::SetInteger, |inst| match (vrs, vals) {
         (Some(vrs), Some(vals)) => {
@@ -345,7 +379,12 @@ pub unsafe extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueRe
 /// # Safety
 /// `vr` and `value` must point to `nvr` elements when `nvr > 0`.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Boolean) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Boolean,
+) -> Fmi2StatusC {
     let (vrs, vals) = (slice(vr, nvr), slice(value, nvr));
     boundary(c, Func::SetBoolean, |inst| match (vrs, vals) {
         (Some(vrs), Some(vals)) => {
@@ -360,7 +399,12 @@ pub unsafe extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueRe
 /// # Safety
 /// `vr` and `value` must point to `nvr` elements when `nvr > 0`.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2SetString(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2String,
+) -> Fmi2StatusC {
     let (vrs, vals) = (slice(vr, nvr), slice(value, nvr));
     boundary(c, Func::SetString, |inst| match (vrs, vals) {
         (Some(vrs), Some(_)) => {
@@ -377,7 +421,12 @@ pub unsafe extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueRef
 /// # Safety
 /// `c` must be NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(c: Fmi2Component, current_communication_point: f64, communication_step_size: f64, _no_set_fmu_state_prior: Fmi2Boolean) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2DoStep(
+    c: Fmi2Component,
+    current_communication_point: f64,
+    communication_step_size: f64,
+    _no_set_fmu_state_prior: Fmi2Boolean,
+) -> Fmi2StatusC {
     boundary(c, Func::DoStep, |inst| inst.do_step(current_communication_point, communication_step_size))
 }
 
@@ -423,7 +472,9 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value:
             *out = inst.time();
             Ok(())
         } else {
-            inst.discard(&format!("fmi2GetRealStatus: status kind {kind} is not fmi2LastSuccessfulTime (2), the only real status"))
+            inst.discard(&format!(
+                "fmi2GetRealStatus: status kind {kind} is not fmi2LastSuccessfulTime (2), the only real status"
+            ))
         }
     })
 }
@@ -451,7 +502,9 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, val
             *out = FMI2_FALSE;
             Ok(())
         } else {
-            inst.discard(&format!("fmi2GetBooleanStatus: status kind {kind} is not fmi2Terminated (3), the only boolean status"))
+            inst.discard(&format!(
+                "fmi2GetBooleanStatus: status kind {kind} is not fmi2Terminated (3), the only boolean status"
+            ))
         }
     })
 }
@@ -469,7 +522,13 @@ pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, _val
 /// # Safety
 /// `vr`, `order` and `value` must point to `nvr` elements when `nvr > 0`.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, order: *const Fmi2Integer, value: *const f64) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    order: *const Fmi2Integer,
+    value: *const f64,
+) -> Fmi2StatusC {
     let (vrs, orders, vals) = (slice(vr, nvr), slice(order, nvr), slice(value, nvr));
     let f = Func::SetRealInputDerivatives;
     boundary(c, f, |inst| match (vrs, orders, vals) {
@@ -483,7 +542,13 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: Fmi2Component, vr: *cons
 /// # Safety
 /// `vr`, `order` and `value` must point to `nvr` elements when `nvr > 0`.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, order: *const Fmi2Integer, value: *mut f64) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    order: *const Fmi2Integer,
+    value: *mut f64,
+) -> Fmi2StatusC {
     let (vrs, orders, out) = (slice(vr, nvr), slice(order, nvr), slice_mut(value, nvr));
     let f = Func::GetRealOutputDerivatives;
     boundary(c, f, |inst| match (vrs, orders, out) {
@@ -579,7 +644,11 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuS
 /// # Safety
 /// `size` must be NULL or valid for writing.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    size: *mut usize,
+) -> Fmi2StatusC {
     let out = size.as_mut();
     let f = Func::SerializedFmuStateSize;
     boundary(c, f, |inst| match (inst.open_states.get(&(state as usize)), out) {
@@ -595,7 +664,12 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi
 /// # Safety
 /// `bytes` must point to `size` bytes.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    bytes: *mut Fmi2Byte,
+    size: usize,
+) -> Fmi2StatusC {
     let out = slice_mut(bytes as *mut u8, size);
     let f = Func::SerializeFmuState;
     boundary(c, f, |inst| match (inst.open_states.get(&(state as usize)), out) {
@@ -619,7 +693,12 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuS
 /// # Safety
 /// `bytes` must point to `size` bytes; `state` valid for reading and writing.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: Fmi2Component,
+    bytes: *const Fmi2Byte,
+    size: usize,
+    state: *mut Fmi2FmuState,
+) -> Fmi2StatusC {
     let input = slice(bytes as *const u8, size);
     let f = Func::DeSerializeFmuState;
     boundary(c, f, |inst| {
@@ -648,7 +727,8 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dv_known: *const f64,
     dv_unknown: *mut f64,
 ) -> Fmi2StatusC {
-    let (u, k, dk, du) = (slice(unknown, n_unknown), slice(known, n_known), slice(dv_known, n_known), slice_mut(dv_unknown, n_unknown));
+    let (u, k, dk, du) =
+        (slice(unknown, n_unknown), slice(known, n_known), slice(dv_known, n_known), slice_mut(dv_unknown, n_unknown));
     let f = Func::GetDirectionalDerivative;
     boundary(c, f, |inst| match (u, k, dk, du) {
         (Some(u), Some(k), Some(dk), Some(du)) => inst.directional_derivative(u, k, dk, du),
@@ -755,7 +835,11 @@ pub unsafe extern "C" fn fmi2GetDerivatives(c: Fmi2Component, derivatives: *mut 
 /// # Safety
 /// `x_nominal` must point to `nx` elements when `nx > 0`.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: Fmi2Component, x_nominal: *mut f64, nx: usize) -> Fmi2StatusC {
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: Fmi2Component,
+    x_nominal: *mut f64,
+    nx: usize,
+) -> Fmi2StatusC {
     let out = slice_mut(x_nominal, nx);
     let f = Func::GetNominalsOfContinuousStates;
     boundary(c, f, |inst| match out {

@@ -104,7 +104,10 @@ impl Instance {
             .variables
             .iter()
             .enumerate()
-            .map(|(i, v)| matches!(v.causality, Causality::Output | Causality::Local | Causality::CalculatedParameter) && !states.contains(&i))
+            .map(|(i, v)| {
+                matches!(v.causality, Causality::Output | Causality::Local | Causality::CalculatedParameter)
+                    && !states.contains(&i)
+            })
             .collect();
         inst.reset_values();
         inst
@@ -227,7 +230,11 @@ impl Instance {
         }
         if let Some(s) = stop {
             if !(s >= start) {
-                return self.error(&format!("fmi2SetupExperiment: stopTime = {} is before startTime = {}", Num(s), Num(start)));
+                return self.error(&format!(
+                    "fmi2SetupExperiment: stopTime = {} is before startTime = {}",
+                    Num(s),
+                    Num(start)
+                ));
             }
         }
         // A tolerance below what f64 arithmetic can resolve would stall the integrator.
@@ -429,13 +436,23 @@ impl Instance {
                 ));
             }
             if !val.is_finite() {
-                return self.error(&format!("{}: {} = {val} is not a finite number; nothing was set", f.name(), v.name));
+                return self.error(&format!(
+                    "{}: {} = {val} is not a finite number; nothing was set",
+                    f.name(),
+                    v.name
+                ));
             }
             // Parameters are checked against min/max, with the model's own checks, at
             // fmi2ExitInitializationMode; inputs here, since nothing checks them later.
             if v.causality != Causality::Parameter {
                 if let Some((what, bound)) = v.out_of_range(val) {
-                    return self.error(&format!("{}: {} = {} is {what} {}; nothing was set", f.name(), v.name, Num(val), Num(bound)));
+                    return self.error(&format!(
+                        "{}: {} = {} is {what} {}; nothing was set",
+                        f.name(),
+                        v.name,
+                        Num(val),
+                        Num(bound)
+                    ));
                 }
             }
         }
@@ -495,7 +512,11 @@ impl Instance {
         }
         if let Some(stop) = self.stop_time {
             if t + h > stop + slack {
-                return self.error(&format!("fmi2DoStep: t + h = {} passes the stopTime {} of fmi2SetupExperiment", Num(t + h), Num(stop)));
+                return self.error(&format!(
+                    "fmi2DoStep: t + h = {} passes the stopTime {} of fmi2SetupExperiment",
+                    Num(t + h),
+                    Num(stop)
+                ));
             }
         }
         // A ramped input stays within its bounds over the step (it is linear: its end
@@ -520,7 +541,11 @@ impl Instance {
         }
         let before = self.model.stats();
         if let Err(e) = self.model.do_step(&mut self.values, self.info.variables, t, h) {
-            return self.error(&format!("fmi2DoStep from t = {} s with h = {} s: {e}; the state at t is kept", Num(t), Num(h)));
+            return self.error(&format!(
+                "fmi2DoStep from t = {} s with h = {} s: {e}; the state at t is kept",
+                Num(t),
+                Num(h)
+            ));
         }
         self.time = t + h;
         // The states are written; the other outputs are computed when first read.
@@ -565,7 +590,11 @@ impl Instance {
         if n == nx {
             Ok(())
         } else {
-            self.error(&format!("{}: nx = {n}, but {} has {nx} continuous states", f.name(), self.info.model_identifier))
+            self.error(&format!(
+                "{}: nx = {n}, but {} has {nx} continuous states",
+                f.name(),
+                self.info.model_identifier
+            ))
         }
     }
 
@@ -576,7 +605,11 @@ impl Instance {
         // FMI 2.0 (3.2.1): fmi2SetTime past the stopTime of fmi2SetupExperiment is an error.
         if let Some(stop) = self.stop_time {
             if t > stop + 1e-9 * stop.abs().max(1.0) {
-                return self.error(&format!("fmi2SetTime: time = {} passes the stopTime {} of fmi2SetupExperiment", Num(t), Num(stop)));
+                return self.error(&format!(
+                    "fmi2SetTime: time = {} passes the stopTime {} of fmi2SetupExperiment",
+                    Num(t),
+                    Num(stop)
+                ));
             }
         }
         // The model is autonomous: time changes no value.
@@ -638,7 +671,11 @@ impl Instance {
     pub fn get_event_indicators(&self, n: usize) -> FmiResult {
         let f = Func::GetEventIndicators;
         if n != 0 {
-            return self.error(&format!("{}: ni = {n}, but {} has no event indicators", f.name(), self.info.model_identifier));
+            return self.error(&format!(
+                "{}: ni = {n}, but {} has no event indicators",
+                f.name(),
+                self.info.model_identifier
+            ));
         }
         Ok(())
     }
@@ -753,18 +790,29 @@ impl Instance {
 
     pub fn deserialize_fmu_state(&self, bytes: &[u8]) -> FmiResult<FmuState> {
         let f = "fmi2DeSerializeFMUstate";
-        let s = FmuState::deserialize(bytes, self.info, self.fmu_type).or_else(|e| self.error(&format!("{f}: rejected {} bytes: {e}", bytes.len())))?;
+        let s = FmuState::deserialize(bytes, self.info, self.fmu_type)
+            .or_else(|e| self.error(&format!("{f}: rejected {} bytes: {e}", bytes.len())))?;
         // Only the states an instance of this interface is ever in: fmi2DoStep is
         // synchronous and a failed call keeps the state, so stepInProgress, stepFailed,
         // stepCanceled and error never occur, and the other interface's states not at all.
         let possible: &[State] = match self.fmu_type {
-            FmuType::CoSimulation => &[State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated],
-            FmuType::ModelExchange => {
-                &[State::Instantiated, State::InitializationMode, State::EventMode, State::ContinuousTimeMode, State::Terminated]
+            FmuType::CoSimulation => {
+                &[State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated]
             }
+            FmuType::ModelExchange => &[
+                State::Instantiated,
+                State::InitializationMode,
+                State::EventMode,
+                State::ContinuousTimeMode,
+                State::Terminated,
+            ],
         };
         if !possible.contains(&s.state) {
-            return self.error(&format!("{f}: the state's call-sequence state {} is not one a {:?} instance is ever in", s.state.name(), self.fmu_type));
+            return self.error(&format!(
+                "{f}: the state's call-sequence state {} is not one a {:?} instance is ever in",
+                s.state.name(),
+                self.fmu_type
+            ));
         }
         // A state past initialization carries values that fmi2ExitInitializationMode
         // accepted: the same checks, so that an edited or corrupted blob with a valid
@@ -782,7 +830,11 @@ impl Instance {
         }
         // What fmi2SetupExperiment accepts: a stopTime not before the time.
         if let Some(stop) = s.stop_time.filter(|&t| !(t >= s.time)) {
-            return self.error(&format!("{f}: stopTime = {} of the state is before its time {}", Num(stop), Num(s.time)));
+            return self.error(&format!(
+                "{f}: stopTime = {} of the state is before its time {}",
+                Num(stop),
+                Num(s.time)
+            ));
         }
         if let Some(tol) = s.tolerance.filter(|t| !(*t > 0.0 && *t < 1.0)) {
             return self.error(&format!("{f}: tolerance = {tol} of the state is not in (0, 1)"));
@@ -801,7 +853,13 @@ impl Instance {
     /// mode, where the states are unknowns computed from the start values, inputs or
     /// start values (initial="exact", not parameters: the derivatives with respect to
     /// parameters are not provided).
-    pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], dv: &[f64], out: &mut [f64]) -> FmiResult {
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv: &[f64],
+        out: &mut [f64],
+    ) -> FmiResult {
         let f = Func::GetDirectionalDerivative;
         let init = self.state == State::InitializationMode;
         let mut k_idx = Vec::with_capacity(knowns.len());
@@ -866,13 +924,25 @@ impl Instance {
         for ((&vr, &order), &val) in vrs.iter().zip(orders).zip(vals) {
             let i = self.lookup(f, BaseType::Real, vr)?;
             if !self.model.input_indices().contains(&i) {
-                return self.error(&format!("{}: {} (value reference {vr}) is not a continuous real input", f.name(), self.name_of(i)));
+                return self.error(&format!(
+                    "{}: {} (value reference {vr}) is not a continuous real input",
+                    f.name(),
+                    self.name_of(i)
+                ));
             }
             if order < 1 {
-                return self.error(&format!("{}: order {order} for {} is not a derivative order (>= 1); nothing was set", f.name(), self.name_of(i)));
+                return self.error(&format!(
+                    "{}: order {order} for {} is not a derivative order (>= 1); nothing was set",
+                    f.name(),
+                    self.name_of(i)
+                ));
             }
             if !val.is_finite() {
-                return self.error(&format!("{}: the derivative of {} = {val} is not finite; nothing was set", f.name(), self.name_of(i)));
+                return self.error(&format!(
+                    "{}: the derivative of {} = {val} is not finite; nothing was set",
+                    f.name(),
+                    self.name_of(i)
+                ));
             }
         }
         let mut ignored = Vec::new();
@@ -892,7 +962,11 @@ impl Instance {
             self.log(
                 Status::Warning,
                 "logStatusWarning",
-                &format!("{}: ignored {} (the inputs interpolate linearly: first derivatives only)", f.name(), ignored.join(", ")),
+                &format!(
+                    "{}: ignored {} (the inputs interpolate linearly: first derivatives only)",
+                    f.name(),
+                    ignored.join(", ")
+                ),
             );
             Err(Status::Warning)
         }
@@ -906,7 +980,11 @@ impl Instance {
         for (&vr, &order) in vrs.iter().zip(orders) {
             let i = self.lookup(f, BaseType::Real, vr)?;
             if self.info.variables[i].causality != Causality::Output {
-                return self.error(&format!("{}: {} (value reference {vr}) is not an output", f.name(), self.name_of(i)));
+                return self.error(&format!(
+                    "{}: {} (value reference {vr}) is not an output",
+                    f.name(),
+                    self.name_of(i)
+                ));
             }
             if order != 1 {
                 return self.error(&format!(
@@ -920,7 +998,11 @@ impl Instance {
         self.refresh_state()?;
         let mut tmp = vec![0.0; vrs.len()];
         if let Err(k) = self.model.output_derivatives(&self.values, &idx, &mut tmp) {
-            return self.error(&format!("{}: {} is not computed from the states and inputs", f.name(), self.name_of(idx[k])));
+            return self.error(&format!(
+                "{}: {} is not computed from the states and inputs",
+                f.name(),
+                self.name_of(idx[k])
+            ));
         }
         if let Some(k) = tmp.iter().position(|v| !v.is_finite()) {
             return self.error(&format!("{}: the derivative of {} is {}", f.name(), self.name_of(idx[k]), tmp[k]));

@@ -122,7 +122,10 @@ impl FmuState {
         let mut r = Reader::new(bytes);
         let magic = r.take(8, "magic")?;
         if magic != MAGIC {
-            return Err(format!("not a serialized vehicle-fmu state: magic {magic:02x?}, expected {:02x?} (\"VFMUSTAT\")", MAGIC));
+            return Err(format!(
+                "not a serialized vehicle-fmu state: magic {magic:02x?}, expected {:02x?} (\"VFMUSTAT\")",
+                MAGIC
+            ));
         }
         let version = r.u32("format version")?;
         if version != FORMAT_VERSION {
@@ -183,6 +186,17 @@ impl FmuState {
         if r.remaining() != 0 {
             return Err(format!("{} unread bytes after the model's data at offset {}", r.remaining(), r.position()));
         }
-        Ok(FmuState { info, fmu_type, state, time, stop_time, tolerance, outputs_stale, values, derivative_fresh, model })
+        Ok(FmuState {
+            info,
+            fmu_type,
+            state,
+            time,
+            stop_time,
+            tolerance,
+            outputs_stale,
+            values,
+            derivative_fresh,
+            model,
+        })
     }
 }

@@ -60,14 +60,8 @@ impl FmuType {
 }
 
 /// `fmi2CallbackLogger`: a C variadic; we always pass `"%s"` and the message.
-pub type Fmi2CallbackLogger = unsafe extern "C" fn(
-    Fmi2ComponentEnvironment,
-    Fmi2String,
-    Fmi2StatusC,
-    Fmi2String,
-    Fmi2String,
-    ...
-);
+pub type Fmi2CallbackLogger =
+    unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, Fmi2StatusC, Fmi2String, Fmi2String, ...);
 
 /// `fmi2CallbackFunctions`.
 #[repr(C)]

@@ -189,14 +189,27 @@ pub struct Etdrk4<const N: usize, const S: usize, const W: usize, const K: usize
 
 impl<const N: usize, const S: usize, const W: usize, const K: usize> Default for Etdrk4<N, S, W, K> {
     fn default() -> Self {
-        Etdrk4 { rtol: 1e-6, atol: SVector::repeat(1e-6), rtol_weight: SVector::repeat(1.0), max_steps: 24, h: 0.0, h_first: 0.0, stats: Stats::default() }
+        Etdrk4 {
+            rtol: 1e-6,
+            atol: SVector::repeat(1e-6),
+            rtol_weight: SVector::repeat(1.0),
+            max_steps: 24,
+            h: 0.0,
+            h_first: 0.0,
+            stats: Stats::default(),
+        }
     }
 }
 
 impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S, W, K> {
     /// `f` and the Jacobian's block columns at `(t, y)`, counted, or the component that is
     /// not finite.
-    fn checked_jacobian<Sys: OdeSystem<N>>(&mut self, sys: &Sys, t: f64, y: &SVector<f64, N>) -> Result<(SVector<f64, N>, SMatrix<f64, N, K>), Failure> {
+    fn checked_jacobian<Sys: OdeSystem<N>>(
+        &mut self,
+        sys: &Sys,
+        t: f64,
+        y: &SVector<f64, N>,
+    ) -> Result<(SVector<f64, N>, SMatrix<f64, N, K>), Failure> {
         let (f, j) = sys.jacobian_columns::<K>(t, y);
         self.stats.jac_evals += 1;
         match non_finite_row(&f, &j) {
@@ -206,7 +219,12 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
     }
 
     /// The linear part `A` taken at `(t, y)`, and `n(t, y) = f - A y` there.
-    fn linear_part<Sys: OdeSystem<N>>(&mut self, sys: &Sys, t: f64, y: &SVector<f64, N>) -> Result<(Block<S, W, K>, SVector<f64, N>), Failure> {
+    fn linear_part<Sys: OdeSystem<N>>(
+        &mut self,
+        sys: &Sys,
+        t: f64,
+        y: &SVector<f64, N>,
+    ) -> Result<(Block<S, W, K>, SVector<f64, N>), Failure> {
         let (f, j) = self.checked_jacobian(sys, t, y)?;
         let a = Block::new(&j);
         let n = f - a.apply(y);
@@ -216,7 +234,13 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
     /// Integrates `y` from `t0` to exactly `t1` with the Jacobian's block over the states
     /// `0..S + W` (`W` stiff ones last) as the linear part. On success `y` holds the state at `t1`; on failure `y`
     /// and the step-size proposals are unchanged, and the counters include the work spent.
-    pub fn integrate<Sys: OdeSystem<N>>(&mut self, sys: &Sys, y: &mut SVector<f64, N>, t0: f64, t1: f64) -> Result<(), Failure> {
+    pub fn integrate<Sys: OdeSystem<N>>(
+        &mut self,
+        sys: &Sys,
+        y: &mut SVector<f64, N>,
+        t0: f64,
+        t1: f64,
+    ) -> Result<(), Failure> {
         const { assert!(K == S + W && K <= N, "the linear block is S + W states of the state") };
         if t1 <= t0 {
             return Ok(());
@@ -290,7 +314,8 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
                 let p = |k: usize, v: &SVector<f64, N>| a.phi(k, false, v);
                 let nab = na + nb;
                 // y1 = y + h [phi1 (A y + n0) + phi2 (2 (na + nb) - 3 n0 - nc) + 4 phi3 (n0 - (na + nb) + nc)]
-                let y_new = yn + (p(1, &ay_n0) + p(2, &(nab * 2.0 - fn0 * 3.0 - nc)) + p(3, &((fn0 - nab + nc) * 4.0))) * hs;
+                let y_new =
+                    yn + (p(1, &ay_n0) + p(2, &(nab * 2.0 - fn0 * 3.0 - nc)) + p(3, &((fn0 - nab + nc) * 4.0))) * hs;
                 if first_non_finite(&y_new).is_some() {
                     f64::INFINITY
                 } else {

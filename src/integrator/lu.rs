@@ -213,7 +213,13 @@ mod tests {
         p.permute_rows(&mut pa);
         for j in 0..8 {
             for i in 0..8 {
-                let want = if i > j { l[(i, j)] } else if i < j { u[(i, j)] * (1.0 / u[(i, i)]) } else { u[(i, j)] };
+                let want = if i > j {
+                    l[(i, j)]
+                } else if i < j {
+                    u[(i, j)] * (1.0 / u[(i, i)])
+                } else {
+                    u[(i, j)]
+                };
                 assert_eq!(ours.cols[j][i], want);
                 assert_eq!(a[(ours.perm[i], j)], pa[(i, j)]);
             }

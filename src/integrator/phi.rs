@@ -318,7 +318,10 @@ const SPLIT_TOLERANCE: f64 = 1e-8;
 
 /// Iterates `x <- next(x)` until the change is below `SPLIT_TOLERANCE` of `x`'s largest
 /// entry.
-fn fixed_point<const R: usize, const C: usize>(mut x: [[f64; C]; R], next: impl Fn(&[[f64; C]; R]) -> [[f64; C]; R]) -> Option<[[f64; C]; R]> {
+fn fixed_point<const R: usize, const C: usize>(
+    mut x: [[f64; C]; R],
+    next: impl Fn(&[[f64; C]; R]) -> [[f64; C]; R],
+) -> Option<[[f64; C]; R]> {
     for _ in 0..SPLIT_ITERATIONS {
         let n = next(&x);
         let change = amax(&axpy(&n, -1.0, &x));
@@ -542,7 +545,13 @@ mod tests {
         let (d, e, b, c) = blocks(&z);
         // Split at Z / 2 and phi functions at h = 2: the split does not depend on the scale.
         let half_z = |a: &[[f64; 3]; 3]| a.map(|r| r.map(|x| x / 2.0));
-        let mut split = Split::<3, 2>::new(&half_z(&d), &e.map(|r| r.map(|x| x / 2.0)), &b.map(|r| r.map(|x| x / 2.0)), &c.map(|r| r.map(|x| x / 2.0))).unwrap();
+        let mut split = Split::<3, 2>::new(
+            &half_z(&d),
+            &e.map(|r| r.map(|x| x / 2.0)),
+            &b.map(|r| r.map(|x| x / 2.0)),
+            &c.map(|r| r.map(|x| x / 2.0)),
+        )
+        .unwrap();
         assert!(split.set_step(2.0));
         split_applies(&split, &phis(&z).unwrap(), 1e-7);
     }
@@ -556,7 +565,11 @@ mod tests {
                     let (u_s, u_w) = split.apply(k, half, &[v[0], v[1], v[2]], &[v[3], v[4]]);
                     let want = mul_vec(if half { &whole.half[k] } else { &whole.full[k] }, &v);
                     for (i, got) in u_s.iter().chain(&u_w).enumerate() {
-                        assert!((got - want[i]).abs() <= tol, "phi_{k} (half: {half}) of {v:?}, row {i}: {got} vs {}", want[i]);
+                        assert!(
+                            (got - want[i]).abs() <= tol,
+                            "phi_{k} (half: {half}) of {v:?}, row {i}: {got} vs {}",
+                            want[i]
+                        );
                     }
                 }
             }

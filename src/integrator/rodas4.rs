@@ -107,7 +107,9 @@ impl std::fmt::Display for Failure {
                 write!(f, "the derivative of state {component} is not finite at t = {t} s")
             }
             Failure::Singular { t, h } => write!(f, "singular iteration matrix at t = {t} s, h = {h:e} s"),
-            Failure::TooManySteps { t, steps } => write!(f, "more than {steps} steps in one call, stopped at t = {t} s"),
+            Failure::TooManySteps { t, steps } => {
+                write!(f, "more than {steps} steps in one call, stopped at t = {t} s")
+            }
         }
     }
 }
@@ -199,7 +201,10 @@ pub(crate) fn first_non_finite<const N: usize>(v: &SVector<f64, N>) -> Option<us
 }
 
 /// The state component whose derivative or Jacobian row is not finite, if any.
-pub(crate) fn non_finite_row<const N: usize, const C: usize>(f: &SVector<f64, N>, j: &SMatrix<f64, N, C>) -> Option<usize> {
+pub(crate) fn non_finite_row<const N: usize, const C: usize>(
+    f: &SVector<f64, N>,
+    j: &SMatrix<f64, N, C>,
+) -> Option<usize> {
     // A NaN or infinity makes the sum NaN or infinite; a finite sum clears all (the search
     // runs only when the sum is not finite, which an overflow alone may also cause).
     // Plain slice sums: nalgebra's iterators cost about 5 times the instructions here.
@@ -237,7 +242,13 @@ impl<const N: usize> Rodas4<N> {
 
     /// Integrates `y` from `t0` to exactly `t1`. On success `y` holds the state at `t1`;
     /// on failure `y` is unchanged.
-    pub fn integrate<S: OdeSystem<N>>(&mut self, sys: &S, y: &mut SVector<f64, N>, t0: f64, t1: f64) -> Result<(), Failure> {
+    pub fn integrate<S: OdeSystem<N>>(
+        &mut self,
+        sys: &S,
+        y: &mut SVector<f64, N>,
+        t0: f64,
+        t1: f64,
+    ) -> Result<(), Failure> {
         if t1 <= t0 {
             return Ok(());
         }
@@ -322,7 +333,8 @@ impl<const N: usize> Rodas4<N> {
             self.stats.rhs_evals += 5;
             steps_here += 1;
 
-            let err = if first_non_finite(&y_new).is_some() { f64::INFINITY } else { self.error_norm(&k6, &yn, &y_new) };
+            let err =
+                if first_non_finite(&y_new).is_some() { f64::INFINITY } else { self.error_norm(&k6, &yn, &y_new) };
             if err <= 1.0 {
                 self.stats.steps += 1;
                 let after_rejection = reject_streak > 0;
@@ -472,7 +484,14 @@ mod tests {
         // steps; with a budget of 50 the call stops after 50, with the state and the
         // step-size proposals as they were, so that the caller can report it.
         let sys = system();
-        let mut ig = Rodas4::<3> { rtol: 1e-10, atol: SVector::repeat(1e-10), max_steps: 50, h: 1e-3, h_first: 1e-3, ..Default::default() };
+        let mut ig = Rodas4::<3> {
+            rtol: 1e-10,
+            atol: SVector::repeat(1e-10),
+            max_steps: 50,
+            h: 1e-3,
+            h_first: 1e-3,
+            ..Default::default()
+        };
         let mut y = SVector::<f64, 3>::new(1.0, 1.0, 0.0);
         let r = ig.integrate(&sys, &mut y, 0.0, 100.0);
         assert!(matches!(r, Err(Failure::TooManySteps { steps: 50, .. })), "{r:?}");

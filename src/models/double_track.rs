@@ -166,7 +166,11 @@ impl OdeModel<N, NU> for DoubleTrack {
     ];
 
     fn from_values(values: &[f64]) -> Self {
-        DoubleTrack { p: params(values), tire_model: values[idx::TIRE_MODEL], combined_slip: values[idx::COMBINED_SLIP] }
+        DoubleTrack {
+            p: params(values),
+            tire_model: values[idx::TIRE_MODEL],
+            combined_slip: values[idx::COMBINED_SLIP],
+        }
     }
 
     fn validate(&self, v: &[f64]) -> Result<(), String> {
@@ -285,7 +289,12 @@ mod tests {
         let k = <DoubleTrack as OdeModel<N, NU>>::LINEAR_SLOW + <DoubleTrack as OdeModel<N, NU>>::LINEAR_STIFF;
         assert_eq!((k, s::OMEGA + 4), (11, 11));
         for (speed, tau_drive, tau_brake) in [(20.0, 0.0, 0.0), (15.0, 300.0, 0.0), (8.0, 0.0, 900.0)] {
-            let u = Inputs { delta: [0.05, 0.05, 0.0, 0.0], tau_drive: [0.0, 0.0, tau_drive, tau_drive], tau_brake: [tau_brake; 4], mu: [1.0; 4] };
+            let u = Inputs {
+                delta: [0.05, 0.05, 0.0, 0.0],
+                tau_drive: [0.0, 0.0, tau_drive, tau_drive],
+                tau_brake: [tau_brake; 4],
+                mu: [1.0; 4],
+            };
             let mut x = dt::initial_state(&model.p, &u, speed, 0.03, 0.1, [3.0, -2.0, 0.7], [0.01, 0.02, -0.01, 0.03]);
             DoubleTrack::to_basis(&mut x);
             let sys = Ramp { model: &model, t0: 0.0, u0: u.to_array(), du: [0.0; NU] };

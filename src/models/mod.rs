@@ -17,7 +17,19 @@ macro_rules! model_info {
             log_categories: $md::LOG_CATEGORIES,
             variables: &$md::VARIABLES,
             index_of: $md::index_of,
-            new: || Box::new(OdeFmu::<$model, N, NU, { <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_SLOW }, { <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_STIFF }, { <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_SLOW + <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_STIFF }>::new($md::DEFAULT_TOLERANCE.unwrap_or($crate::models::FALLBACK_TOLERANCE))),
+            new: || {
+                Box::new(OdeFmu::<
+                    $model,
+                    N,
+                    NU,
+                    { <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_SLOW },
+                    { <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_STIFF },
+                    {
+                        <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_SLOW
+                            + <$model as $crate::models::ode::OdeModel<N, NU>>::LINEAR_STIFF
+                    },
+                >::new($md::DEFAULT_TOLERANCE.unwrap_or($crate::models::FALLBACK_TOLERANCE)))
+            },
         }
     };
 }
@@ -90,11 +102,25 @@ pub trait Model: Send {
     /// `out[k]` = sum over `i` of `d(values[unknowns[k]])/d(values[knowns[i]]) seed[i]`, exactly,
     /// at the current state and inputs. Knowns that are neither states nor inputs must
     /// have been refused by the caller. `Err(k)`: `unknowns[k]` is not computed by the model.
-    fn directional_derivative(&self, values: &[f64], knowns: &[usize], seed: &[f64], unknowns: &[usize], out: &mut [f64]) -> Result<(), usize>;
+    fn directional_derivative(
+        &self,
+        values: &[f64],
+        knowns: &[usize],
+        seed: &[f64],
+        unknowns: &[usize],
+        out: &mut [f64],
+    ) -> Result<(), usize>;
     /// As [`Model::directional_derivative`], in initialization mode: the states follow
     /// from the start values and inputs of `values`, and the knowns are inputs or start
     /// values the initial state is computed from (the caller refuses others).
-    fn initial_directional_derivative(&self, values: &[f64], knowns: &[usize], seed: &[f64], unknowns: &[usize], out: &mut [f64]) -> Result<(), usize>;
+    fn initial_directional_derivative(
+        &self,
+        values: &[f64],
+        knowns: &[usize],
+        seed: &[f64],
+        unknowns: &[usize],
+        out: &mut [f64],
+    ) -> Result<(), usize>;
     /// Sets the first time derivative of input number `input` (a position in
     /// `input_indices()`) for the next step.
     /// The first time derivatives of the inputs in force, in input order (0: held).

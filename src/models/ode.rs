@@ -69,7 +69,11 @@ pub trait OdeModel<const N: usize, const NU: usize>: Clone + Send + 'static {
 }
 
 /// `f` in the integrator's basis: `dy/dt = B f(B^-1 y, u)`.
-fn eval_in_basis<M: OdeModel<N, NU>, T: Real, const N: usize, const NU: usize>(model: &M, y: &[T; N], u: &[T; NU]) -> [T; N] {
+fn eval_in_basis<M: OdeModel<N, NU>, T: Real, const N: usize, const NU: usize>(
+    model: &M,
+    y: &[T; N],
+    u: &[T; NU],
+) -> [T; N] {
     let mut x = *y;
     M::from_basis(&mut x);
     let mut f = model.eval(&x, u, None);
@@ -199,7 +203,15 @@ fn read_stats(r: &mut Reader, whose: &str) -> Result<Stats, String> {
     for (i, v) in c.iter_mut().enumerate() {
         *v = read_counter(r, &format!("{whose} counter {i}"))?;
     }
-    Ok(Stats { steps: c[0], rejected: c[1], rhs_evals: c[2], jac_evals: c[3], lu: c[4], time_derivative_evals: c[5], fallbacks: 0 })
+    Ok(Stats {
+        steps: c[0],
+        rejected: c[1],
+        rhs_evals: c[2],
+        jac_evals: c[3],
+        lu: c[4],
+        time_derivative_evals: c[5],
+        fallbacks: 0,
+    })
 }
 
 /// Any [`OdeModel`] behind the FMI layer.
@@ -219,7 +231,9 @@ pub struct OdeFmu<M, const N: usize, const NU: usize, const S: usize, const W: u
     _model: PhantomData<fn() -> M>,
 }
 
-impl<M, const N: usize, const NU: usize, const S: usize, const W: usize, const K: usize> Clone for OdeFmu<M, N, NU, S, W, K> {
+impl<M, const N: usize, const NU: usize, const S: usize, const W: usize, const K: usize> Clone
+    for OdeFmu<M, N, NU, S, W, K>
+{
     fn clone(&self) -> Self {
         OdeFmu {
             x: self.x,
@@ -234,14 +248,30 @@ impl<M, const N: usize, const NU: usize, const S: usize, const W: usize, const K
     }
 }
 
-impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const W: usize, const K: usize> OdeFmu<M, N, NU, S, W, K> {
+impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const W: usize, const K: usize>
+    OdeFmu<M, N, NU, S, W, K>
+{
     /// A model at rest with the given relative tolerance.
     pub fn new(rtol: f64) -> Self {
-        const { assert!(S == M::LINEAR_SLOW && W == M::LINEAR_STIFF && K == S + W, "S, W and K are the model's linear block") };
+        const {
+            assert!(
+                S == M::LINEAR_SLOW && W == M::LINEAR_STIFF && K == S + W,
+                "S, W and K are the model's linear block"
+            )
+        };
         let rtol_weight = SVector::from(M::RTOL_WEIGHTS);
         let integrator = Rodas4 { rtol_weight, ..Default::default() };
         let exponential = Etdrk4 { rtol_weight, ..Default::default() };
-        let mut fmu = OdeFmu { x: [0.0; N], integrator, exponential, fallbacks: 0, rest_left: 0, backoff: 0, du: [0.0; NU], _model: PhantomData };
+        let mut fmu = OdeFmu {
+            x: [0.0; N],
+            integrator,
+            exponential,
+            fallbacks: 0,
+            rest_left: 0,
+            backoff: 0,
+            du: [0.0; NU],
+            _model: PhantomData,
+        };
         fmu.set_tolerances(rtol, SVector::from(M::NOMINALS) * rtol);
         fmu
     }
@@ -291,7 +321,9 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
     }
 }
 
-impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const W: usize, const K: usize> Model for OdeFmu<M, N, NU, S, W, K> {
+impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const W: usize, const K: usize> Model
+    for OdeFmu<M, N, NU, S, W, K>
+{
     fn set_tolerance(&mut self, rtol: f64) {
         self.set_tolerances(rtol, SVector::from(M::NOMINALS) * rtol);
     }
@@ -424,7 +456,14 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
         out.copy_from_slice(&model.eval(&self.x, &Self::inputs(values), None));
     }
 
-    fn directional_derivative(&self, values: &[f64], knowns: &[usize], seed: &[f64], unknowns: &[usize], out: &mut [f64]) -> Result<(), usize> {
+    fn directional_derivative(
+        &self,
+        values: &[f64],
+        knowns: &[usize],
+        seed: &[f64],
+        unknowns: &[usize],
+        out: &mut [f64],
+    ) -> Result<(), usize> {
         let model = M::from_values(values);
         let u0 = Self::inputs(values);
         let mut x: [Dual64; N] = self.x.map(Dual64::from);
@@ -439,7 +478,14 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
         Self::pick(&model, &x, &u, unknowns, out)
     }
 
-    fn initial_directional_derivative(&self, values: &[f64], knowns: &[usize], seed: &[f64], unknowns: &[usize], out: &mut [f64]) -> Result<(), usize> {
+    fn initial_directional_derivative(
+        &self,
+        values: &[f64],
+        knowns: &[usize],
+        seed: &[f64],
+        unknowns: &[usize],
+        out: &mut [f64],
+    ) -> Result<(), usize> {
         let model = M::from_values(values);
         let mut dv = vec![0.0; values.len()];
         for (&k, &s) in knowns.iter().zip(seed) {
@@ -507,7 +553,10 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
         }
         let max_steps = r.u64("most steps per call")?;
         if max_steps > Rodas4::<N>::default().max_steps {
-            return Err(format!("most steps per call = {max_steps} exceeds the integrator's cap {}", Rodas4::<N>::default().max_steps));
+            return Err(format!(
+                "most steps per call = {max_steps} exceeds the integrator's cap {}",
+                Rodas4::<N>::default().max_steps
+            ));
         }
         let h = r.finite("proposed step size")?;
         if h < 0.0 {
@@ -528,7 +577,9 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
         let rest_left = r.u64("exponential integrator's rest")?;
         let backoff = r.u64("exponential integrator's backoff")?;
         if rest_left > EXPONENTIAL_MAX_BACKOFF || backoff > EXPONENTIAL_MAX_BACKOFF {
-            return Err(format!("exponential integrator's rest {rest_left} or backoff {backoff} exceeds {EXPONENTIAL_MAX_BACKOFF}"));
+            return Err(format!(
+                "exponential integrator's rest {rest_left} or backoff {backoff} exceeds {EXPONENTIAL_MAX_BACKOFF}"
+            ));
         }
         let mut du = [0.0; NU];
         r.f64s_into(&mut du, "input derivatives")?;

@@ -35,7 +35,6 @@ pub const NOMINALS: [f64; N] = [10.0, 1.0, 1.0, 3.0, 3.0, 10.0, 10.0, 1.0];
 /// Weight of the relative tolerance per state: 0 for the wheel speeds ([`NOMINALS`]).
 pub const RTOL_WEIGHTS: [f64; N] = [1.0, 1.0, 1.0, 0.0, 0.0, 1.0, 1.0, 1.0];
 
-
 /// The SingleTrack model: its parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SingleTrack {
@@ -105,7 +104,9 @@ impl OdeModel<N, NU> for SingleTrack {
 
     fn validate(&self, v: &[f64]) -> Result<(), String> {
         self.p.validate()?;
-        for (name, i) in [("v", idx::V), ("beta", idx::BETA), ("r", idx::R), ("x", idx::X), ("y", idx::Y), ("psi", idx::PSI)] {
+        for (name, i) in
+            [("v", idx::V), ("beta", idx::BETA), ("r", idx::R), ("x", idx::X), ("y", idx::Y), ("psi", idx::PSI)]
+        {
             if !v[i].is_finite() {
                 return Err(format!("start value of {name} = {} is not finite", v[i]));
             }
@@ -180,8 +181,16 @@ mod tests {
         let p = Params::default();
         let k = <SingleTrack as OdeModel<N, NU>>::LINEAR_SLOW + <SingleTrack as OdeModel<N, NU>>::LINEAR_STIFF;
         assert_eq!((k, [s::VX, s::VY, s::R, s::OMEGA_F, s::OMEGA_R]), (5, [0, 1, 2, 3, 4]));
-        for (v, beta, omega_scale, tau) in [(20.0, 0.0, 1.0, 0.0f64), (15.0, 0.05, 1.02, 500.0), (8.0, -0.1, 0.5, -800.0), (0.0, 0.0, 0.0, 0.0)] {
-            let u = Inputs { delta_f: 0.05, tau_drive_r: tau.max(0.0), tau_brake_f: (-tau).max(0.0), mu: 1.0, ..Default::default() };
+        for (v, beta, omega_scale, tau) in
+            [(20.0, 0.0, 1.0, 0.0f64), (15.0, 0.05, 1.02, 500.0), (8.0, -0.1, 0.5, -800.0), (0.0, 0.0, 0.0, 0.0)]
+        {
+            let u = Inputs {
+                delta_f: 0.05,
+                tau_drive_r: tau.max(0.0),
+                tau_brake_f: (-tau).max(0.0),
+                mu: 1.0,
+                ..Default::default()
+            };
             let mut x = st::initial_state(&p, &u, v, beta, 0.1, [3.0, -2.0, 0.7]);
             x[s::OMEGA_F] *= omega_scale;
             let (f, j) = System { p, u }.jacobian(&SVector::from(x));

@@ -69,10 +69,10 @@
 //! `+-(K_theta theta + D_theta q)/(2 (l_f + l_r))` per wheel, which we use. A load that
 //! would be negative is clamped to 0 (lift-off).
 
-use crate::display::Num;
 use super::scalar::{c, sin_cos, Real};
 use super::tire::{combined_forces, AxleTire, CombinedSlip, TireModel, Weighting};
 use super::wheel::{slip_angle, slip_ratio, spin_acceleration, to_wheel_frame, Spin};
+use crate::display::Num;
 
 /// Number of continuous states.
 pub const N: usize = 14;
@@ -271,7 +271,10 @@ impl Params {
             return Err(format!("parameter K_phi = {} must exceed m g h = {mgh} (roll would be unstable)", self.k_phi));
         }
         if self.k_theta <= mgh {
-            return Err(format!("parameter K_theta = {} must exceed m g h = {mgh} (pitch would be unstable)", self.k_theta));
+            return Err(format!(
+                "parameter K_theta = {} must exceed m g h = {mgh} (pitch would be unstable)",
+                self.k_theta
+            ));
         }
         for (axle, t) in [("f", &self.tire_f), ("r", &self.tire_r)] {
             for (dir, mf) in [("x", &t.mf_x), ("y", &t.mf_y)] {
@@ -564,7 +567,11 @@ pub fn chassis_energy(pr: &Params, x: &[f64; N]) -> f64 {
     let axes = [[ct, 0.0, -st], [st * sf, cf, ct * sf], [st * cf, -sf, ct * cf]];
     let moments = [pr.i_xx, pr.i_yy, pr.i_zz];
     let rot: f64 = (0..3).map(|k| moments[k] * dot(&axes[k], &w_b).powi(2)).sum();
-    0.5 * pr.m * dot(&v_g, &v_g) + 0.5 * rot + pr.m * pr.g * h * ct * cf + 0.5 * pr.k_phi * phi * phi + 0.5 * pr.k_theta * theta * theta
+    0.5 * pr.m * dot(&v_g, &v_g)
+        + 0.5 * rot
+        + pr.m * pr.g * h * ct * cf
+        + 0.5 * pr.k_phi * phi * phi
+        + 0.5 * pr.k_theta * theta * theta
 }
 
 /// Right-hand side `dx/dt = f(x, u)` and the diagnostics, generic over the scalar.
@@ -601,7 +608,8 @@ pub fn rhs<T: Real>(pr: &Params, u: &Inputs<T>, x: &[T; N]) -> ([T; N], Diagnost
         let omega = x[s::OMEGA + i];
         let lambda = slip_ratio(omega * pr.spin.r_w, v_xw, pr.v_low);
         let axle = if front { &pr.tire_f } else { &pr.tire_r };
-        let (f_x, f_y) = combined_forces(pr.tire_model, pr.combined_slip, axle, &pr.weighting, lambda, alpha, u.mu[i] * f_z);
+        let (f_x, f_y) =
+            combined_forces(pr.tire_model, pr.combined_slip, axle, &pr.weighting, lambda, alpha, u.mu[i] * f_z);
 
         // Back to V, eq (10)-(12) in general form.
         let fx_v = f_x * cos_d - f_y * sin_d;
@@ -714,7 +722,8 @@ mod tests {
         }
         // A second-order dual takes the elimination in its own arithmetic: the same first
         // derivative, to rounding.
-        let m2: [[Dual2_64; 5]; 5] = std::array::from_fn(|i| std::array::from_fn(|j| Dual2_64::new(m[i][j], dm[i][j], 0.0)));
+        let m2: [[Dual2_64; 5]; 5] =
+            std::array::from_fn(|i| std::array::from_fn(|j| Dual2_64::new(m[i][j], dm[i][j], 0.0)));
         let b2: [Dual2_64; 5] = std::array::from_fn(|i| Dual2_64::new(b[i], db[i], 0.0));
         let a2 = solve5(m2, b2).unwrap();
         for i in 0..5 {

@@ -211,11 +211,17 @@ mod tests {
             // atan2 against the closed form (num-dual's gives NaN at x = 0).
             let ours = atan2(y, d);
             let exact = (x * y.eps - y.re * d.eps) / (x * x + y.re * y.re);
-            assert!(close(ours.re, y.re.atan2(x)) && close(ours.eps, exact), "x = {x}: atan2 {ours:?}, exact eps {exact}");
+            assert!(
+                close(ours.re, y.re.atan2(x)) && close(ours.eps, exact),
+                "x = {x}: atan2 {ours:?}, exact eps {exact}"
+            );
             let v = DualSVec64::<2>::new(x, Derivative::some(nalgebra::SVector::from([2.0, -0.5])));
             let (ours, theirs) = (atan(v), v.atan());
             let (a, b) = (ours.eps.0.unwrap(), theirs.eps.0.unwrap());
-            assert!(close(ours.re, theirs.re) && close(a[0], b[0]) && close(a[1], b[1]), "x = {x}: {ours:?} vs {theirs:?}");
+            assert!(
+                close(ours.re, theirs.re) && close(a[0], b[0]) && close(a[1], b[1]),
+                "x = {x}: {ours:?} vs {theirs:?}"
+            );
             assert!(close(sin(x), x.sin()) && close(atan(x), x.atan()));
             assert!(close(tan(x), x.tan()) && close(cos(x), x.cos()) && close(atan2(0.3 - x, x), (0.3 - x).atan2(x)));
         }

@@ -11,10 +11,10 @@
 //! eqs (1)-(2) read m (dv_x/dt - r v_y) = F_x - F_air,x and m (dv_y/dt + r v_x) =
 //! F_y - F_air,y, which is eq (5) multiplied out and free of its 1/v.
 
-use crate::display::Num;
 use super::scalar::{c, sin_cos, Real};
 use super::tire::{traction_ellipse, MagicFormula};
 use super::wheel::{slip_angle, slip_ratio, spin_acceleration, to_wheel_frame, Spin};
+use crate::display::Num;
 
 /// Number of continuous states.
 pub const N: usize = 8;
@@ -132,7 +132,14 @@ impl Params {
                 return Err(format!("parameter {n} = {} is not finite", Num(v)));
             }
         }
-        for (n, v) in [("m", self.m), ("I_z", self.i_z), ("I_w", self.i_w), ("R_w", self.r_w), ("v_low", self.v_low), ("t_stick", self.t_stick)] {
+        for (n, v) in [
+            ("m", self.m),
+            ("I_z", self.i_z),
+            ("I_w", self.i_w),
+            ("R_w", self.r_w),
+            ("v_low", self.v_low),
+            ("t_stick", self.t_stick),
+        ] {
             if v <= 0.0 {
                 return Err(format!("parameter {n} = {} must be > 0", Num(v)));
             }
@@ -145,7 +152,13 @@ impl Params {
                 self.l_f + self.l_r
             ));
         }
-        for (n, v) in [("k_roll", self.k_roll), ("c_air", self.c_air), ("rho_air", self.rho_air), ("A_front", self.a_front), ("g", self.g)] {
+        for (n, v) in [
+            ("k_roll", self.k_roll),
+            ("c_air", self.c_air),
+            ("rho_air", self.rho_air),
+            ("A_front", self.a_front),
+            ("g", self.g),
+        ] {
             if v < 0.0 {
                 return Err(format!("parameter {n} = {} must be >= 0", Num(v)));
             }

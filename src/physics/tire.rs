@@ -75,13 +75,7 @@ impl MagicFormula {
 /// 0/0 of the text at `l = 0` or `a = 0` never appears, and mu cancels, so that mu = 0
 /// gives zero force instead of 0/0. Returns `(F_x, F_y)`.
 #[inline]
-pub fn traction_ellipse<T: Real>(
-    long: &MagicFormula,
-    lat: &MagicFormula,
-    lambda: T,
-    alpha: T,
-    mu_fz: T,
-) -> (T, T) {
+pub fn traction_ellipse<T: Real>(long: &MagicFormula, lat: &MagicFormula, lambda: T, alpha: T, mu_fz: T) -> (T, T) {
     let (fx, fx_over_l) = long.normalised(lambda);
     let (fy, fy_over_a) = lat.normalised(alpha);
     ellipse_scaling(fx * mu_fz, fx_over_l * mu_fz, long.d, fy * mu_fz, fy_over_a * mu_fz, lat.d, lambda, alpha, mu_fz)
@@ -298,7 +292,15 @@ pub struct Weighting {
 
 impl Default for Weighting {
     fn default() -> Self {
-        Weighting { r_bx1: 13.046, r_bx2: 9.718, r_cx1: 0.9995, r_by1: 10.622, r_by2: 7.82, r_by3: 0.002037, r_cy1: 1.0587 }
+        Weighting {
+            r_bx1: 13.046,
+            r_bx2: 9.718,
+            r_cx1: 0.9995,
+            r_by1: 10.622,
+            r_by2: 7.82,
+            r_by3: 0.002037,
+            r_cy1: 1.0587,
+        }
     }
 }
 
@@ -377,7 +379,9 @@ pub fn combined_forces<T: Real>(
     match method {
         CombinedSlip::None => match model {
             TireModel::Hsri => axle.hsri.forces(lambda, tan(alpha), mu_fz),
-            TireModel::MagicFormula => (pure(model, axle, false, lambda, mu_fz).0, pure(model, axle, true, alpha, mu_fz).0),
+            TireModel::MagicFormula => {
+                (pure(model, axle, false, lambda, mu_fz).0, pure(model, axle, true, alpha, mu_fz).0)
+            }
         },
         CombinedSlip::FrictionEllipse => {
             // F_x = (l/s) F_x0(s), F_y = (a/s) F_y0(s): with F0(s)/s finite at s = 0 and
@@ -435,7 +439,11 @@ mod combined_tests {
     const HSRI: Hsri = Hsri { c_alpha: 39_000.0, c_lambda: 80_000.0 };
 
     fn axle() -> AxleTire {
-        AxleTire { mf_x: MagicFormula { b: 15.0, c: 1.7, d: 1.0, e: -0.5 }, mf_y: MagicFormula { b: 6.9, c: 1.8, d: 1.0, e: 0.1 }, hsri: HSRI }
+        AxleTire {
+            mf_x: MagicFormula { b: 15.0, c: 1.7, d: 1.0, e: -0.5 },
+            mf_y: MagicFormula { b: 6.9, c: 1.8, d: 1.0, e: 0.1 },
+            hsri: HSRI,
+        }
     }
 
     /// Eq (24) exactly as written, with 1/(1 + l), where it is defined.
@@ -488,7 +496,12 @@ mod combined_tests {
         let ax = axle();
         let w = Weighting::default();
         for model in [TireModel::MagicFormula, TireModel::Hsri] {
-            for method in [CombinedSlip::None, CombinedSlip::FrictionEllipse, CombinedSlip::WeightingFunctions, CombinedSlip::TractionEllipse] {
+            for method in [
+                CombinedSlip::None,
+                CombinedSlip::FrictionEllipse,
+                CombinedSlip::WeightingFunctions,
+                CombinedSlip::TractionEllipse,
+            ] {
                 for &l in &[-0.4, -0.02, 0.05, 0.3] {
                     let (fx, fy) = combined_forces(model, method, &ax, &w, l, 0.0, 4000.0);
                     let expect = pure(model, &ax, false, l, 4000.0).0;
@@ -512,9 +525,20 @@ mod combined_tests {
         let ax = axle();
         let w = Weighting::default();
         for model in [TireModel::MagicFormula, TireModel::Hsri] {
-            for method in [CombinedSlip::None, CombinedSlip::FrictionEllipse, CombinedSlip::WeightingFunctions, CombinedSlip::TractionEllipse] {
-                let (_, dl) = first_derivative(|l: Dual64| combined_forces(model, method, &ax, &w, l, Dual64::from(0.0), Dual64::from(4000.0)).0, 0.0);
-                let (_, da) = first_derivative(|a: Dual64| combined_forces(model, method, &ax, &w, Dual64::from(0.0), a, Dual64::from(4000.0)).1, 0.0);
+            for method in [
+                CombinedSlip::None,
+                CombinedSlip::FrictionEllipse,
+                CombinedSlip::WeightingFunctions,
+                CombinedSlip::TractionEllipse,
+            ] {
+                let (_, dl) = first_derivative(
+                    |l: Dual64| combined_forces(model, method, &ax, &w, l, Dual64::from(0.0), Dual64::from(4000.0)).0,
+                    0.0,
+                );
+                let (_, da) = first_derivative(
+                    |a: Dual64| combined_forces(model, method, &ax, &w, Dual64::from(0.0), a, Dual64::from(4000.0)).1,
+                    0.0,
+                );
                 assert!(dl.is_finite() && da.is_finite(), "{model:?} {method:?}: {dl} {da}");
                 assert!(dl > 0.0 && da > 0.0);
             }

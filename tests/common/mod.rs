@@ -9,7 +9,14 @@ use vehicle_fmu::fmi::exports::*;
 use vehicle_fmu::fmi::types::*;
 use vehicle_fmu::models::single_track::md;
 
-unsafe extern "C" fn collect(env: *mut c_void, _name: Fmi2String, status: i32, _cat: Fmi2String, _fmt: Fmi2String, msg: Fmi2String) {
+unsafe extern "C" fn collect(
+    env: *mut c_void,
+    _name: Fmi2String,
+    status: i32,
+    _cat: Fmi2String,
+    _fmt: Fmi2String,
+    msg: Fmi2String,
+) {
     let log = unsafe { &mut *(env as *mut Vec<(i32, String)>) };
     let msg = unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned();
     log.push((status, msg));
@@ -30,7 +37,10 @@ impl Host {
         let mut log = Box::new(Vec::new());
         // SAFETY: the FMU always calls the logger with exactly one argument after the format.
         let logger: Fmi2CallbackLogger = unsafe {
-            std::mem::transmute::<unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String), Fmi2CallbackLogger>(collect)
+            std::mem::transmute::<
+                unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String),
+                Fmi2CallbackLogger,
+            >(collect)
         };
         let callbacks = Box::new(Fmi2CallbackFunctions {
             logger: Some(logger),
@@ -50,7 +60,9 @@ impl Host {
     /// An instance of the model whose GUID is `guid`, of `kind` (ME or CS).
     pub fn instantiate_model(&self, kind: i32, guid: &str) -> Fmi2Component {
         let guid = CString::new(guid).unwrap();
-        let c = unsafe { fmi2Instantiate(c"car".as_ptr(), kind, guid.as_ptr(), c"file:///tmp".as_ptr(), &*self.callbacks, 0, 0) };
+        let c = unsafe {
+            fmi2Instantiate(c"car".as_ptr(), kind, guid.as_ptr(), c"file:///tmp".as_ptr(), &*self.callbacks, 0, 0)
+        };
         assert!(!c.is_null(), "{}", self.last());
         c
     }

@@ -41,8 +41,7 @@ pub fn archive(entries: &[Entry<'_>]) -> Result<Vec<u8>> {
             .last_modified_time(DateTime::DEFAULT) // 1980-01-01 00:00:00
             .system(System::Unix)
             .unix_permissions(e.mode);
-        zip.start_file(e.name.as_str(), options)
-            .map_err(|err| format!("zip: cannot add {}: {err}", e.name))?;
+        zip.start_file(e.name.as_str(), options).map_err(|err| format!("zip: cannot add {}: {err}", e.name))?;
         zip.write_all(e.data).map_err(|err| format!("zip: cannot write {}: {err}", e.name))?;
     }
     let cursor = zip.finish().map_err(|e| format!("zip: cannot finish the archive: {e}"))?;
@@ -54,7 +53,11 @@ pub fn fmu_bytes(model: &Model, libraries: &[(&Platform, Vec<u8>)]) -> Result<Ve
     let doc = html::document(model);
     let mut entries = vec![Entry { name: "modelDescription.xml".into(), data: &model.xml, mode: 0o644 }];
     for (p, library) in libraries {
-        entries.push(Entry { name: format!("binaries/{}/{}{}", p.folder, model.id(), p.ext), data: library, mode: 0o755 });
+        entries.push(Entry {
+            name: format!("binaries/{}/{}{}", p.folder, model.id(), p.ext),
+            data: library,
+            mode: 0o755,
+        });
     }
     entries.push(Entry { name: "documentation/index.html".into(), data: doc.as_bytes(), mode: 0o644 });
     archive(&entries)
@@ -108,7 +111,9 @@ pub fn build_all(root: &Path, all_platforms: bool) -> Result<Vec<PathBuf>> {
         println!("  {line}");
     }
     if all_platforms && !not_packed.is_empty() {
-        return Err(format!("--all-platforms: not every platform could be packed:\n  {}", not_packed.join("\n  ")).into());
+        return Err(
+            format!("--all-platforms: not every platform could be packed:\n  {}", not_packed.join("\n  ")).into()
+        );
     }
     let out = crate::target_dir(root).join("fmu");
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;

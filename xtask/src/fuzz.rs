@@ -39,11 +39,17 @@ pub fn fuzz(root: &Path, args: &[String]) -> Result<()> {
             Some((f, v)) => (f, Some(v.to_string())),
             None => (arg.as_str(), None),
         };
-        let mut value = || inline.clone().or_else(|| it.next().cloned()).ok_or_else(|| Error::from(format!("{flag} needs a value")));
+        let mut value = || {
+            inline.clone().or_else(|| it.next().cloned()).ok_or_else(|| Error::from(format!("{flag} needs a value")))
+        };
         match flag {
             "--seed" => seed = Some(parse(flag, &value()?)?),
             "--calls" => calls = parse(flag, &value()?)?,
-            _ => return Err(Error::from(format!("unexpected argument for fuzz: {arg:?} (usage: cargo xtask fuzz [--seed N] [--calls M])"))),
+            _ => {
+                return Err(Error::from(format!(
+                    "unexpected argument for fuzz: {arg:?} (usage: cargo xtask fuzz [--seed N] [--calls M])"
+                )))
+            }
         }
     }
     let seed = seed.unwrap_or_else(random_seed);
@@ -53,5 +59,12 @@ pub fn fuzz(root: &Path, args: &[String]) -> Result<()> {
         .env("VEHICLE_FMU_FUZZ_SEED", seed.to_string())
         .env("VEHICLE_FMU_FUZZ_CALLS", calls.to_string())
         .args(["test", "--release", "--test", "fuzz_abi", "--", "--nocapture"]))
-    .map_err(|e| Error::with_code(format!("{e}\nfuzz: seed {seed}, {calls} calls; replay with: cargo xtask fuzz --seed {seed} --calls {calls}"), e.code))
+    .map_err(|e| {
+        Error::with_code(
+            format!(
+                "{e}\nfuzz: seed {seed}, {calls} calls; replay with: cargo xtask fuzz --seed {seed} --calls {calls}"
+            ),
+            e.code,
+        )
+    })
 }

@@ -7,7 +7,7 @@
 //! - `cargo xtask setup`: installs the cross toolchains and the tools of the tests.
 //! - `cargo xtask readme`: regenerates the variable tables between the
 //!   `<!-- BEGIN VARIABLES X -->` / `<!-- END VARIABLES X -->` markers of README.md.
-//! - `cargo xtask test [-- PYTEST_ARGS]`: `cargo xtask setup`, `cargo check --workspace
+//! - `cargo xtask test [-- PYTEST_ARGS]`: `cargo xtask setup`, `cargo fmt --check, cargo clippy
 //!   --all-targets` and `cargo test --workspace`, then the FMUs of every platform, then the
 //!   Python tests in a venv at `target/venv`.
 //!
@@ -42,7 +42,7 @@ tasks:
   setup                  install the cross toolchains and the tests' tools (rustup targets,
                          apt-get packages when root, zig into target/cross-venv)
   readme [--check]       regenerate the variable tables in README.md (--check: only compare)
-  test [-- PYTEST_ARGS]  run every test: setup, cargo check --all-targets, cargo test --workspace,
+  test [-- PYTEST_ARGS]  run every test: setup, cargo fmt --check, cargo clippy, cargo test --workspace,
                          the FMUs of every platform, then pytest
   fuzz [--seed N] [--calls M]
                          the C-ABI fuzzer (tests/fuzz_abi.rs) in release mode, M calls (default
@@ -139,7 +139,9 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("fmu") => match &args[1..] {
             [] => fmu::build_all(&root, false).map(|_| ()),
-            [flag] if flag == "--all-platforms" => setup::setup(&root).and_then(|()| fmu::build_all(&root, true)).map(|_| ()),
+            [flag] if flag == "--all-platforms" => {
+                setup::setup(&root).and_then(|()| fmu::build_all(&root, true)).map(|_| ())
+            }
             _ => Err(Error::from(format!("unexpected arguments for fmu: {:?}\n\n{HELP}", &args[1..]))),
         },
         Some("setup") if args.len() == 1 => setup::setup(&root),

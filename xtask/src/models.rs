@@ -23,9 +23,8 @@ impl Model {
     /// item name appended for an enumeration; empty if there is none.
     pub fn start_text(&self, i: usize) -> String {
         let sv = &self.md.raw.model_variables.variables[i];
-        let attrs = [&sv.real, &sv.integer, &sv.boolean, &sv.string, &sv.enumeration]
-            .into_iter()
-            .find_map(|a| a.as_ref());
+        let attrs =
+            [&sv.real, &sv.integer, &sv.boolean, &sv.string, &sv.enumeration].into_iter().find_map(|a| a.as_ref());
         let raw = attrs.and_then(|a| a.start.as_deref()).unwrap_or("").trim().to_string();
         let v = &self.md.variables[i];
         if v.base_type == BaseType::Enumeration {
@@ -44,11 +43,7 @@ impl Model {
         &'a self,
         causalities: &'a [&'a str],
     ) -> impl Iterator<Item = (usize, &'a Variable)> + 'a {
-        self.md
-            .variables
-            .iter()
-            .enumerate()
-            .filter(move |(_, v)| causalities.contains(&v.causality.as_str()))
+        self.md.variables.iter().enumerate().filter(move |(_, v)| causalities.contains(&v.causality.as_str()))
     }
 }
 

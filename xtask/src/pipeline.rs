@@ -1,8 +1,9 @@
 //! `cargo xtask test`: every test of the project, in the order a failure is cheapest.
 //!
 //! 1. `cargo xtask setup` (the cross toolchains, Wine and libtbb12; see setup.rs);
-//! 2. `cargo check --workspace --all-targets` (the benches too, which `cargo test` does not
-//!    build), then `cargo test --workspace` (the Rust tests, including xtask's README check);
+//! 2. `cargo fmt --all -- --check`, `cargo clippy --workspace --all-targets -- -D warnings`
+//!    (the benches too, which `cargo test` does not build), then `cargo test --workspace`
+//!    (the Rust tests, including xtask's README check);
 //! 3. `cargo xtask fmu --all-platforms` (the FMUs under `target/fmu/`, every platform);
 //! 4. a venv at `target/venv` with `tests/requirements.txt` installed, rebuilt when that
 //!    file changes;
@@ -24,8 +25,11 @@ pub fn test(root: &Path, pytest_args: &[String]) -> Result<()> {
     stage(1, "cargo xtask setup");
     setup::setup(root)?;
 
-    stage(2, "cargo check --workspace --all-targets, cargo test --workspace");
-    run(crate::cargo().current_dir(root).args(["check", "--workspace", "--all-targets"]))?;
+    stage(2, "cargo fmt --check, cargo clippy, cargo test --workspace");
+    // Formatting first: it fails in a second and says which file to run `cargo fmt` on.
+    run(crate::cargo().current_dir(root).args(["fmt", "--all", "--", "--check"]))?;
+    // Clippy also type-checks every target, the benches too, which `cargo test` does not build.
+    run(crate::cargo().current_dir(root).args(["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"]))?;
     run(crate::cargo().current_dir(root).args(["test", "--workspace"]))?;
 
     stage(3, "cargo xtask fmu --all-platforms (setup done above)");
@@ -39,10 +43,7 @@ pub fn test(root: &Path, pytest_args: &[String]) -> Result<()> {
     let fmu_dir = fmu_dir.canonicalize().unwrap_or(fmu_dir);
     stage(5, &format!("pytest tests (VEHICLE_FMU_DIR={})", fmu_dir.display()));
     let mut cmd = Command::new(&python);
-    cmd.current_dir(root)
-        .env("VEHICLE_FMU_DIR", &fmu_dir)
-        .args(["-m", "pytest", "tests", "-q"])
-        .args(pytest_args);
+    cmd.current_dir(root).env("VEHICLE_FMU_DIR", &fmu_dir).args(["-m", "pytest", "tests", "-q"]).args(pytest_args);
     match run(&mut cmd) {
         Err(e) if e.code as i32 == PYTEST_NO_TESTS => Err(Error::with_code(
             format!(
@@ -54,4 +55,3 @@ pub fn test(root: &Path, pytest_args: &[String]) -> Result<()> {
         other => other,
     }
 }
-

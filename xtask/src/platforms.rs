@@ -97,9 +97,27 @@ pub struct Platform {
 
 /// In packing order.
 pub const PLATFORMS: [Platform; 3] = [
-    Platform { folder: "linux64", os: Os::Linux, triple: "x86_64-unknown-linux-gnu", artifact: "libvehicle_fmu.so", ext: ".so" },
-    Platform { folder: "win64", os: Os::Windows, triple: "x86_64-pc-windows-gnu", artifact: "vehicle_fmu.dll", ext: ".dll" },
-    Platform { folder: "darwin64", os: Os::Mac, triple: "x86_64-apple-darwin", artifact: "libvehicle_fmu.dylib", ext: ".dylib" },
+    Platform {
+        folder: "linux64",
+        os: Os::Linux,
+        triple: "x86_64-unknown-linux-gnu",
+        artifact: "libvehicle_fmu.so",
+        ext: ".so",
+    },
+    Platform {
+        folder: "win64",
+        os: Os::Windows,
+        triple: "x86_64-pc-windows-gnu",
+        artifact: "vehicle_fmu.dll",
+        ext: ".dll",
+    },
+    Platform {
+        folder: "darwin64",
+        os: Os::Mac,
+        triple: "x86_64-apple-darwin",
+        artifact: "libvehicle_fmu.dylib",
+        ext: ".dylib",
+    },
 ];
 
 /// How a platform's binary is built here.
@@ -257,7 +275,9 @@ impl Platform {
             Some(path) => Ok(Build::Zig { cargo_zigbuild: path.clone(), suffix }),
             None => Err(Missing {
                 what: "cargo-zigbuild and zig are not installed".into(),
-                install: format!("{SETUP} (cargo-zigbuild and zig from xtask/cross-requirements.txt into target/cross-venv)"),
+                install: format!(
+                    "{SETUP} (cargo-zigbuild and zig from xtask/cross-requirements.txt into target/cross-venv)"
+                ),
             }),
         };
         match self.os {
@@ -314,7 +334,8 @@ impl Platform {
                 if let Some(bin) = cargo_zigbuild.parent().filter(|d| !d.as_os_str().is_empty()) {
                     cmd.env("PATH", setup::path_with(bin));
                 }
-                cmd.args(["zigbuild", "--release", "-p", "vehicle-fmu", "--target"]).arg(format!("{}{suffix}", self.triple));
+                cmd.args(["zigbuild", "--release", "-p", "vehicle-fmu", "--target"])
+                    .arg(format!("{}{suffix}", self.triple));
                 cmd
             }
             Build::Cargo => {
@@ -436,7 +457,11 @@ pub fn check(p: &Platform, bytes: &[u8], glibc_limit: Option<(u32, u32)>) -> Res
         match found {
             Some(v) if v <= limit => {}
             Some(v) => {
-                return Err(fail(format!("it needs glibc {}.{}, newer than the baseline {}.{}", v.0, v.1, limit.0, limit.1)).into())
+                return Err(fail(format!(
+                    "it needs glibc {}.{}, newer than the baseline {}.{}",
+                    v.0, v.1, limit.0, limit.1
+                ))
+                .into())
             }
             None => return Err(fail("no GLIBC_2.x symbol version found".into()).into()),
         }
@@ -462,23 +487,24 @@ fn parse_version(s: &str) -> Option<(u32, u32)> {
 /// The oldest macOS the dylib declares it runs on.
 fn macos_minimum(macho: &goblin::mach::MachO<'_>) -> Option<(u32, u32)> {
     use goblin::mach::load_command::CommandVariant;
-    macho.load_commands.iter().find_map(|lc| match &lc.command {
-        CommandVariant::BuildVersion(b) => Some(b.minos),
-        CommandVariant::VersionMinMacosx(v) => Some(v.version),
-        _ => None,
-    })
-    // X.Y.Z encoded as xxxx.yy.zz nibbles.
-    .map(|v| (v >> 16, (v >> 8) & 0xff))
+    macho
+        .load_commands
+        .iter()
+        .find_map(|lc| match &lc.command {
+            CommandVariant::BuildVersion(b) => Some(b.minos),
+            CommandVariant::VersionMinMacosx(v) => Some(v.version),
+            _ => None,
+        })
+        // X.Y.Z encoded as xxxx.yy.zz nibbles.
+        .map(|v| (v >> 16, (v >> 8) & 0xff))
 }
 
 /// Libraries every installation of the OS has: glibc's on Linux, Windows' own DLLs
 /// (never mingw's libgcc_s_seh-1 or libwinpthread-1), and macOS's under /usr/lib.
 pub fn is_system_library(os: Os, name: &str) -> bool {
     match os {
-        Os::Linux => {
-            ["libc.so.6", "libm.so.6", "libdl.so.2", "libpthread.so.0", "librt.so.1", "ld-linux-x86-64.so.2"]
-                .contains(&name)
-        }
+        Os::Linux => ["libc.so.6", "libm.so.6", "libdl.so.2", "libpthread.so.0", "librt.so.1", "ld-linux-x86-64.so.2"]
+            .contains(&name),
         Os::Windows => {
             let lower = name.to_ascii_lowercase();
             lower.starts_with("api-ms-win-")
@@ -529,12 +555,8 @@ mod tests {
         // linux64 without zig: the host's toolchain, except for release builds.
         assert_eq!(linux.plan(&bare, false), Ok(Build::Cargo));
         assert!(linux.plan(&bare, true).unwrap_err().install.starts_with(SETUP));
-        let full = tools(
-            Os::Linux,
-            &["x86_64-unknown-linux-gnu", "x86_64-pc-windows-gnu", "x86_64-apple-darwin"],
-            true,
-            true,
-        );
+        let full =
+            tools(Os::Linux, &["x86_64-unknown-linux-gnu", "x86_64-pc-windows-gnu", "x86_64-apple-darwin"], true, true);
         assert!(matches!(linux.plan(&full, true), Ok(Build::Zig { suffix: ".2.17", .. })));
         assert_eq!(win.plan(&full, true), Ok(Build::Cargo));
         assert!(matches!(mac.plan(&full, true), Ok(Build::Lld { .. })));
@@ -586,6 +608,9 @@ mod sdk_tests {
         write_darwin_sdk(&tbd, &dir.join("sdk")).unwrap();
         let out = std::fs::read_to_string(dir.join("sdk/usr/lib/libc.tbd")).unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
-        assert_eq!(out, "targets:         [ x86_64-macos, arm64e-macos ]\ntargets: [ x86_64-macos ]\nsymbols: [ _strlen ]\n");
+        assert_eq!(
+            out,
+            "targets:         [ x86_64-macos, arm64e-macos ]\ntargets: [ x86_64-macos ]\nsymbols: [ _strlen ]\n"
+        );
     }
 }

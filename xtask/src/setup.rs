@@ -1,7 +1,7 @@
 //! `cargo xtask setup`: installs what the release FMUs and every test need beyond Rust
 //! and python3, and fails naming what it could not install.
 //!
-//! - the Rust targets of win64 and darwin64 (`rustup target add`);
+//! - the Rust targets of win64 and darwin64 (`rustup target add`), and rustfmt and clippy;
 //! - Debian's packages, with apt-get when we are root: mingw-w64's gcc (win64's linker),
 //!   Wine (runs the win64 binary in the tests), libtbb12 (ecospy's native library) and
 //!   valgrind (memcheck of the linux64 binary);
@@ -54,6 +54,8 @@ pub fn setup(root: &Path) -> Result<()> {
     let wanted: Vec<&str> = PLATFORMS.iter().filter(|p| p.os != Os::Linux).map(|p| p.triple).collect();
     if in_path("rustup") {
         run(Command::new("rustup").arg("target").arg("add").args(&wanted))?;
+        // `cargo xtask test` checks formatting and lints.
+        run(Command::new("rustup").args(["component", "add", "rustfmt", "clippy"]))?;
     } else {
         missing.push(format!("rustup (to add the targets {}): install Rust through rustup", wanted.join(" ")));
     }
@@ -102,8 +104,7 @@ pub fn apt_get_install(packages: &[&str]) -> Result<()> {
 /// The venv's python, after (re)creating the venv if it is missing or was installed from
 /// another version of `requirements` (the venv keeps a copy of that file as its stamp).
 pub fn ensure_venv(root: &Path, venv: &Path, requirements: &Path) -> Result<PathBuf> {
-    let wanted =
-        std::fs::read(requirements).map_err(|e| format!("cannot read {}: {e}", requirements.display()))?;
+    let wanted = std::fs::read(requirements).map_err(|e| format!("cannot read {}: {e}", requirements.display()))?;
     let stamp = venv.join("requirements.txt.installed");
     let python = venv_python(venv);
     let name = requirements.strip_prefix(root).unwrap_or(requirements).display().to_string();
@@ -163,9 +164,7 @@ fn is_root() -> bool {
 }
 
 pub fn in_path(program: &str) -> bool {
-    std::env::var_os("PATH")
-        .map(|p| std::env::split_paths(&p).any(|d| d.join(program).is_file()))
-        .unwrap_or(false)
+    std::env::var_os("PATH").map(|p| std::env::split_paths(&p).any(|d| d.join(program).is_file())).unwrap_or(false)
 }
 
 /// `$PATH` with `dir` in front.
