@@ -12,6 +12,12 @@ use crate::display::Num;
 use crate::models::ode::MAX_COMMUNICATION_STEP;
 use crate::models::{Model, ModelInfo};
 
+/// Whether the time `t` passes the experiment's `stop`: by more than the rounding that a
+/// master's `t + h` may carry (1e-9 relative), the slack fmi2DoStep allows.
+fn passes_stop(t: f64, stop: f64) -> bool {
+    !(t <= stop + 1e-9 * stop.abs().max(1.0))
+}
+
 /// The host's logger and environment pointer.
 pub struct Logger {
     pub callback: Fmi2CallbackLogger,
@@ -511,7 +517,7 @@ impl Instance {
             ));
         }
         if let Some(stop) = self.stop_time {
-            if t + h > stop + slack {
+            if passes_stop(t + h, stop) {
                 return self.error(&format!(
                     "fmi2DoStep: t + h = {} passes the stopTime {} of fmi2SetupExperiment",
                     Num(t + h),
@@ -604,7 +610,7 @@ impl Instance {
         }
         // FMI 2.0 (3.2.1): fmi2SetTime past the stopTime of fmi2SetupExperiment is an error.
         if let Some(stop) = self.stop_time {
-            if t > stop + 1e-9 * stop.abs().max(1.0) {
+            if passes_stop(t, stop) {
                 return self.error(&format!(
                     "fmi2SetTime: time = {} passes the stopTime {} of fmi2SetupExperiment",
                     Num(t),
@@ -828,8 +834,8 @@ impl Instance {
                 return self.error(&format!("{f}: the state's {what}"));
             }
         }
-        // What fmi2SetupExperiment accepts: a stopTime not before the time.
-        if let Some(stop) = s.stop_time.filter(|&t| !(t >= s.time)) {
+        // A time fmi2DoStep and fmi2SetTime could have reached: not past the stopTime.
+        if let Some(stop) = s.stop_time.filter(|&stop| passes_stop(s.time, stop)) {
             return self.error(&format!(
                 "{f}: stopTime = {} of the state is before its time {}",
                 Num(stop),
