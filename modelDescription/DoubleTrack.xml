@@ -70,16 +70,6 @@
     <SimpleType name="RotationalStiffness"><Real quantity="RotationalStiffness" unit="N.m/rad" min="0"/></SimpleType>
     <SimpleType name="RotationalDamping"><Real quantity="RotationalDampingCoefficient" unit="N.m.s/rad" min="0"/></SimpleType>
     <SimpleType name="CorneringStiffness"><Real quantity="CorneringStiffness" unit="N/rad"/></SimpleType>
-    <SimpleType name="TireModel"><Enumeration>
-      <Item name="MagicFormula" value="1" description="Magic Formula, eq (23), per-axle coefficients"/>
-      <Item name="HSRI" value="2" description="HSRI (Dugoff) tire, eq (24) and its longitudinal counterpart"/>
-    </Enumeration></SimpleType>
-    <SimpleType name="CombinedSlip"><Enumeration>
-      <Item name="None" value="1" description="Pure slip (HSRI is combined by construction)"/>
-      <Item name="FrictionEllipse" value="2" description="Eqs (26)-(27): nominal curves at the resultant slip"/>
-      <Item name="WeightingFunctions" value="3" description="Eqs (28)-(33)"/>
-      <Item name="TractionEllipse" value="4" description="CTU report eqs (13)-(17)"/>
-    </Enumeration></SimpleType>
     <SimpleType name="Dimensionless"><Real unit="1"/></SimpleType>
   </TypeDefinitions>
   <LogCategories>
@@ -290,11 +280,11 @@
   </ScalarVariable>
   <ScalarVariable name="tire_model" valueReference="49" causality="parameter" variability="fixed" initial="exact"
     description="Tire model: 1 MagicFormula (eq 23), 2 HSRI (eq 24, Dugoff)">
-    <Enumeration declaredType="TireModel" start="1"/>
+    <Integer start="1" min="1" max="2"/>
   </ScalarVariable>
   <ScalarVariable name="combined_slip" valueReference="50" causality="parameter" variability="fixed" initial="exact"
     description="Combined-slip method: 1 None (pure slip), 2 FrictionEllipse (eqs 26-27), 3 WeightingFunctions (eqs 28-33), 4 TractionEllipse (CTU eqs 13-17)">
-    <Enumeration declaredType="CombinedSlip" start="4"/>
+    <Integer start="4" min="1" max="4"/>
   </ScalarVariable>
   <ScalarVariable name="delta_fl" valueReference="51" causality="input" variability="continuous"
     description="Road-wheel steering angle of the front-left wheel, positive to the left">

@@ -20,8 +20,13 @@ def test_model_description(dt_model_description):
         assert names[k].causality == "parameter", k
     # The continuous states, in the reference's order.
     assert [d.variable.name for d in md.derivatives] == [f"der({k})" for k in dref.STATES]
-    for k in ("tire_model", "combined_slip"):
-        assert names[k].type == "Enumeration" and names[k].causality == "parameter", k
+    # The options are Integer parameters with their range, which every importer can set
+    # (libcosim and ecos ignore Enumeration variables), each value listed in the description.
+    for k, hi in (("tire_model", 2), ("combined_slip", 4)):
+        v = names[k]
+        assert v.type == "Integer" and v.causality == "parameter", k
+        assert (int(v.min), int(v.max)) == (1, hi), (k, v.min, v.max)
+        assert all(f"{i} " in v.description for i in range(1, hi + 1)), v.description
 
 
 def test_defaults_are_the_reference_parameters(dt_model_description):

@@ -25,10 +25,8 @@ calls, so in practice they agree to rounding: libcosim keeps time in integer nan
 passes communicationStepSize = t(k+1) - t(k) in doubles (not exactly 0.01), ecos adds up
 the step size, fmpy passes k * 0.01.
 
-A limitation of libcosim, not of the FMU: it does not support FMI 2.0 Enumeration
-variables and warns that it ignores DoubleTrack's enumeration parameters tire_model and
-combined_slip ("FMI 2.0 Enumeration variable type not supported"); they keep their start
-values, which is all this maneuver needs.
+DoubleTrack's options tire_model and combined_slip are Integer parameters (libcosim and
+ecos ignore FMI 2.0 Enumeration variables, which they once were).
 """
 
 from __future__ import annotations
