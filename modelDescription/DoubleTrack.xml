@@ -8,7 +8,9 @@
   description="Berntorp (Lund 2013) double-track vehicle model: yaw, roll and pitch chassis by Kane's equations, four wheels with spin dynamics, load transfer, Magic Formula or HSRI tires with selectable combined slip"
   author="vehicle-fmu developers"
   version="0.1.0"
-  generationTool="vehicle-fmu (Rust)"
+  copyright="Copyright (c) 2026 the vehicle-fmu developers"
+  license="MIT OR Apache-2.0"
+  generationTool="vehicle-fmu 0.1.0 (Rust; cargo xtask fmu)"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
   <ModelExchange

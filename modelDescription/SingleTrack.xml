@@ -8,7 +8,9 @@
   description="CTU Prague nonlinear single-track (bicycle) vehicle model: 5 DOF chassis and wheel dynamics, simplified Pacejka tires with traction ellipse, plus ground-frame pose"
   author="vehicle-fmu developers"
   version="0.1.0"
-  generationTool="vehicle-fmu (Rust)"
+  copyright="Copyright (c) 2026 the vehicle-fmu developers"
+  license="MIT OR Apache-2.0"
+  generationTool="vehicle-fmu 0.1.0 (Rust; cargo xtask fmu)"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
   <ModelExchange

@@ -48,10 +48,49 @@ pub fn archive(entries: &[Entry<'_>]) -> Result<Vec<u8>> {
     Ok(cursor.into_inner())
 }
 
-/// The `.fmu` of `model`, with one library per platform.
-pub fn fmu_bytes(model: &Model, libraries: &[(&Platform, Vec<u8>)]) -> Result<Vec<u8>> {
+/// `xml` with `generationDateAndTime` (UTC, seconds since 1970 `epoch`) after its
+/// `generationTool` attribute; the file itself carries no date, which would change with
+/// every build.
+pub fn stamped(xml: &[u8], epoch: u64) -> Result<Vec<u8>> {
+    let text = std::str::from_utf8(xml).map_err(|e| format!("modelDescription.xml is not UTF-8: {e}"))?;
+    let at = text.find("generationTool=\"").ok_or("modelDescription.xml has no generationTool attribute")?;
+    let end = at + text[at + 16..].find('"').ok_or("unterminated generationTool attribute")? + 17;
+    let date = humantime::format_rfc3339_seconds(std::time::UNIX_EPOCH + std::time::Duration::from_secs(epoch));
+    Ok(format!("{}\n  generationDateAndTime=\"{date}\"{}", &text[..end], &text[end..]).into_bytes())
+}
+
+/// The time the FMUs say they were generated: `$SOURCE_DATE_EPOCH` (the reproducible-builds
+/// convention), else the commit date of HEAD, else none.
+pub fn source_date_epoch(root: &Path) -> Option<u64> {
+    if let Some(v) = std::env::var_os("SOURCE_DATE_EPOCH") {
+        return v.to_str()?.trim().parse().ok();
+    }
+    let out = std::process::Command::new("git").current_dir(root).args(["log", "-1", "--format=%ct"]).output().ok()?;
+    String::from_utf8_lossy(&out.stdout).trim().parse().ok()
+}
+
+/// The picture's number of tracks: two wheel speeds (front, rear) make a bicycle.
+fn tracks(model: &Model) -> u32 {
+    let wheels = model.md.variables.iter().filter(|v| v.name.starts_with("omega_")).count();
+    if wheels <= 2 {
+        1
+    } else {
+        2
+    }
+}
+
+/// The `.fmu` of `model`, with one library per platform, generated at `epoch` (if known).
+pub fn fmu_bytes(model: &Model, libraries: &[(&Platform, Vec<u8>)], epoch: Option<u64>) -> Result<Vec<u8>> {
     let doc = html::document(model);
-    let mut entries = vec![Entry { name: "modelDescription.xml".into(), data: &model.xml, mode: 0o644 }];
+    let xml = match epoch {
+        Some(e) => stamped(&model.xml, e)?,
+        None => model.xml.clone(),
+    };
+    let icon = crate::icon::png(tracks(model))?;
+    let mut entries = vec![
+        Entry { name: "modelDescription.xml".into(), data: &xml, mode: 0o644 },
+        Entry { name: "model.png".into(), data: &icon, mode: 0o644 },
+    ];
     for (p, library) in libraries {
         entries.push(Entry {
             name: format!("binaries/{}/{}{}", p.folder, model.id(), p.ext),
@@ -117,10 +156,14 @@ pub fn build_all(root: &Path, all_platforms: bool) -> Result<Vec<PathBuf>> {
     }
     let out = crate::target_dir(root).join("fmu");
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let epoch = source_date_epoch(root);
+    if epoch.is_none() {
+        println!("no SOURCE_DATE_EPOCH and no git commit: the FMUs carry no generationDateAndTime");
+    }
     let mut written = Vec::new();
     for model in models::load_all(root)? {
         let path = out.join(format!("{}.fmu", model.id()));
-        write_atomically(&path, &fmu_bytes(&model, &libraries)?)?;
+        write_atomically(&path, &fmu_bytes(&model, &libraries, epoch)?)?;
         println!("wrote {}", path.display());
         written.push(path);
     }
@@ -165,15 +208,17 @@ mod tests {
         let libraries: Vec<(&Platform, Vec<u8>)> =
             PLATFORMS.iter().map(|p| (p, format!("not really a {} library", p.folder).into_bytes())).collect();
         for model in models::load_all(&root).unwrap() {
-            let a = fmu_bytes(&model, &libraries).unwrap();
-            let b = fmu_bytes(&model, &libraries).unwrap();
+            // 2026-12-16 21:43:45 UTC.
+            let epoch = Some(1_797_457_425);
+            let a = fmu_bytes(&model, &libraries, epoch).unwrap();
+            let b = fmu_bytes(&model, &libraries, epoch).unwrap();
             assert_eq!(a, b, "{}: two archives of the same input differ", model.id());
 
             let mut zip = zip::ZipArchive::new(Cursor::new(a)).unwrap();
             let names: Vec<String> = zip.file_names().map(|n| n.unwrap().into_owned()).collect();
             let binaries: Vec<String> =
                 PLATFORMS.iter().map(|p| format!("binaries/{}/{}{}", p.folder, model.id(), p.ext)).collect();
-            let mut expected = vec!["modelDescription.xml".to_string()];
+            let mut expected = vec!["modelDescription.xml".to_string(), "model.png".to_string()];
             expected.extend(binaries.iter().cloned());
             expected.push("documentation/index.html".into());
             assert_eq!(names, expected);
@@ -183,7 +228,14 @@ mod tests {
             }
             let mut xml = Vec::new();
             zip.by_name("modelDescription.xml").unwrap().read_to_end(&mut xml).unwrap();
-            assert_eq!(xml, model.xml, "modelDescription.xml must be the file byte for byte");
+            // The file byte for byte, with the generation date inserted after generationTool.
+            let text = String::from_utf8(xml.clone()).unwrap();
+            let stamp = "\n  generationDateAndTime=\"2026-12-16T21:43:45Z\"";
+            assert_eq!(text.replacen(stamp, "", 1).into_bytes(), model.xml);
+            assert!(text.contains(&format!("(Rust; cargo xtask fmu)\"{stamp}")), "{}", &text[..600]);
+            let mut icon = Vec::new();
+            zip.by_name("model.png").unwrap().read_to_end(&mut icon).unwrap();
+            assert_eq!(icon, crate::icon::png(tracks(&model)).unwrap());
             for ((_, library), name) in libraries.iter().zip(&binaries) {
                 let mut lib = Vec::new();
                 zip.by_name(name).unwrap().read_to_end(&mut lib).unwrap();
@@ -191,11 +243,28 @@ mod tests {
                 assert_eq!(zip.by_name(name).unwrap().unix_mode(), Some(0o100755));
             }
             // The description does not depend on which platforms are packed.
-            let host_only = fmu_bytes(&model, &libraries[..1]).unwrap();
+            let host_only = fmu_bytes(&model, &libraries[..1], epoch).unwrap();
             let mut zip = zip::ZipArchive::new(Cursor::new(host_only)).unwrap();
             let mut xml_host_only = Vec::new();
             zip.by_name("modelDescription.xml").unwrap().read_to_end(&mut xml_host_only).unwrap();
             assert_eq!(xml_host_only, xml);
+        }
+    }
+
+    #[test]
+    fn the_generation_tool_names_the_crate_s_version() {
+        let root = crate::project_root();
+        let cargo = std::fs::read_to_string(root.join("Cargo.toml")).unwrap();
+        let version = cargo
+            .lines()
+            .skip_while(|l| l.trim() != "[package]")
+            .find_map(|l| l.strip_prefix("version = \""))
+            .and_then(|v| v.strip_suffix('"'))
+            .unwrap();
+        for model in models::load_all(&root).unwrap() {
+            let xml = String::from_utf8(model.xml.clone()).unwrap();
+            assert!(xml.contains(&format!("generationTool=\"vehicle-fmu {version} ")), "{}: {version}", model.id());
+            assert!(xml.contains(&format!("\n  version=\"{version}\"")), "{}", model.id());
         }
     }
 }

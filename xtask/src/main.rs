@@ -21,6 +21,7 @@ mod description;
 mod fmu;
 mod fuzz;
 mod html;
+mod icon;
 mod models;
 mod pipeline;
 mod platforms;
