@@ -608,16 +608,8 @@ impl Instance {
         if !t.is_finite() {
             return self.error(&format!("fmi2SetTime: time = {t} is not finite"));
         }
-        // FMI 2.0 (3.2.1): fmi2SetTime past the stopTime of fmi2SetupExperiment is an error.
-        if let Some(stop) = self.stop_time {
-            if passes_stop(t, stop) {
-                return self.error(&format!(
-                    "fmi2SetTime: time = {} passes the stopTime {} of fmi2SetupExperiment",
-                    Num(t),
-                    Num(stop)
-                ));
-            }
-        }
+        // No stopTime check: a variable-step integrator (CVODE) may evaluate past it and
+        // interpolate back.
         // The model is autonomous: time changes no value.
         self.time = t;
         Ok(())
@@ -834,8 +826,10 @@ impl Instance {
                 return self.error(&format!("{f}: the state's {what}"));
             }
         }
-        // A time fmi2DoStep and fmi2SetTime could have reached: not past the stopTime.
-        if let Some(stop) = s.stop_time.filter(|&stop| passes_stop(s.time, stop)) {
+        // A time fmi2DoStep could have reached: not past the stopTime. (Model exchange's
+        // time is the host's integrator's, which may evaluate past it.)
+        let co_simulation = s.fmu_type == FmuType::CoSimulation;
+        if let Some(stop) = s.stop_time.filter(|&stop| co_simulation && passes_stop(s.time, stop)) {
             return self.error(&format!(
                 "{f}: stopTime = {} of the state is before its time {}",
                 Num(stop),
