@@ -285,21 +285,6 @@ fn settable(state: State, v: &VarInfo) -> bool {
     }
 }
 
-const STATES: [State; 12] = [
-    State::StartAndEnd,
-    State::Instantiated,
-    State::InitializationMode,
-    State::EventMode,
-    State::ContinuousTimeMode,
-    State::StepComplete,
-    State::StepInProgress,
-    State::StepFailed,
-    State::StepCanceled,
-    State::Terminated,
-    State::Error,
-    State::Fatal,
-];
-
 fn fmu_type(kind: i32) -> FmuType {
     if kind == 0 {
         FmuType::ModelExchange
@@ -2134,9 +2119,9 @@ impl Fuzzer {
                 format!("{new}")
             }
             FieldKind::StateCode => {
-                let codes: Vec<u16> = STATES.iter().map(|s| *s as u16).chain([0, 3, 1 << 12, u16::MAX]).collect();
+                let codes: Vec<u16> = State::ALL.iter().map(|s| *s as u16).chain([0, 3, 1 << 12, u16::MAX]).collect();
                 let new = self.rng.pick(&codes);
-                match STATES.iter().find(|s| **s as u16 == new) {
+                match State::ALL.iter().find(|s| **s as u16 == new) {
                     None => invalid.push(format!("instance state code {new} is unknown")),
                     Some(s @ (State::StartAndEnd | State::Fatal)) => {
                         invalid.push(format!("instance state {} cannot be restored", s.name()))

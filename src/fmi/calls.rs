@@ -23,6 +23,22 @@ pub enum State {
 }
 
 impl State {
+    /// Every state, in the order of their bits.
+    pub const ALL: [State; 12] = [
+        State::StartAndEnd,
+        State::Instantiated,
+        State::InitializationMode,
+        State::EventMode,
+        State::ContinuousTimeMode,
+        State::StepComplete,
+        State::StepInProgress,
+        State::StepFailed,
+        State::StepCanceled,
+        State::Terminated,
+        State::Error,
+        State::Fatal,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
             State::StartAndEnd => "startAndEnd",

@@ -65,21 +65,6 @@ impl Clone for FmuState {
     }
 }
 
-const STATES: [State; 12] = [
-    State::StartAndEnd,
-    State::Instantiated,
-    State::InitializationMode,
-    State::EventMode,
-    State::ContinuousTimeMode,
-    State::StepComplete,
-    State::StepInProgress,
-    State::StepFailed,
-    State::StepCanceled,
-    State::Terminated,
-    State::Error,
-    State::Fatal,
-];
-
 impl FmuState {
     /// The serialized form.
     pub fn serialize(&self) -> Vec<u8> {
@@ -161,7 +146,7 @@ impl FmuState {
             return Err(format!("the state is of a {ty:?} instance; this instance is {fmu_type:?}"));
         }
         let code = r.u16("state")?;
-        let state = STATES
+        let state = State::ALL
             .iter()
             .copied()
             .find(|s| *s as u16 == code)

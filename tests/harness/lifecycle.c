@@ -39,74 +39,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* ----- FMI 2.0 types (fmi2TypesPlatform.h, fmi2FunctionTypes.h) --------------------- */
-typedef void *fmi2Component;
-typedef void *fmi2ComponentEnvironment;
-typedef void *fmi2FMUstate;
-typedef unsigned int fmi2ValueReference;
-typedef double fmi2Real;
-typedef int fmi2Integer;
-typedef int fmi2Boolean;
-typedef char fmi2Char;
-typedef const fmi2Char *fmi2String;
-typedef char fmi2Byte;
-typedef int fmi2Status;
-typedef int fmi2Type;
-
-enum { fmi2OK = 0, fmi2Warning = 1, fmi2Discard = 2, fmi2Error = 3, fmi2Fatal = 4, fmi2Pending = 5 };
-enum { fmi2ModelExchange = 0, fmi2CoSimulation = 1 };
-
-typedef void (*fmi2CallbackLogger)(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-typedef void *(*fmi2CallbackAllocateMemory)(size_t, size_t);
-typedef void (*fmi2CallbackFreeMemory)(void *);
-typedef void (*fmi2StepFinished)(fmi2ComponentEnvironment, fmi2Status);
-
-typedef struct {
-    fmi2CallbackLogger logger;
-    fmi2CallbackAllocateMemory allocateMemory;
-    fmi2CallbackFreeMemory freeMemory;
-    fmi2StepFinished stepFinished;
-    fmi2ComponentEnvironment componentEnvironment;
-} fmi2CallbackFunctions;
-
-typedef struct {
-    fmi2Boolean newDiscreteStatesNeeded;
-    fmi2Boolean terminateSimulation;
-    fmi2Boolean nominalsOfContinuousStatesChanged;
-    fmi2Boolean valuesOfContinuousStatesChanged;
-    fmi2Boolean nextEventTimeDefined;
-    fmi2Real nextEventTime;
-} fmi2EventInfo;
-
-typedef const fmi2ValueReference *VRs;
-typedef fmi2Component C;
-
-/* The functions used here: X(name, return type, parameter list). */
-#define FMI2_FUNCTIONS(X)                                                                          \
-    X(SetDebugLogging, fmi2Status, (C, fmi2Boolean, size_t, const fmi2String *))                   \
-    X(Instantiate, C, (fmi2String, fmi2Type, fmi2String, fmi2String, const fmi2CallbackFunctions *, \
-                       fmi2Boolean, fmi2Boolean))                                                  \
-    X(FreeInstance, void, (C))                                                                     \
-    X(SetupExperiment, fmi2Status, (C, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real))    \
-    X(EnterInitializationMode, fmi2Status, (C))                                                    \
-    X(ExitInitializationMode, fmi2Status, (C))                                                     \
-    X(Terminate, fmi2Status, (C))                                                                  \
-    X(GetReal, fmi2Status, (C, VRs, size_t, fmi2Real *))                                           \
-    X(SetReal, fmi2Status, (C, VRs, size_t, const fmi2Real *))                                     \
-    X(GetFMUstate, fmi2Status, (C, fmi2FMUstate *))                                                \
-    X(SetFMUstate, fmi2Status, (C, fmi2FMUstate))                                                  \
-    X(FreeFMUstate, fmi2Status, (C, fmi2FMUstate *))                                               \
-    X(SerializedFMUstateSize, fmi2Status, (C, fmi2FMUstate, size_t *))                             \
-    X(SerializeFMUstate, fmi2Status, (C, fmi2FMUstate, fmi2Byte *, size_t))                        \
-    X(DeSerializeFMUstate, fmi2Status, (C, const fmi2Byte *, size_t, fmi2FMUstate *))              \
-    X(NewDiscreteStates, fmi2Status, (C, fmi2EventInfo *))                                         \
-    X(EnterContinuousTimeMode, fmi2Status, (C))                                                    \
-    X(CompletedIntegratorStep, fmi2Status, (C, fmi2Boolean, fmi2Boolean *, fmi2Boolean *))         \
-    X(SetTime, fmi2Status, (C, fmi2Real))                                                          \
-    X(SetContinuousStates, fmi2Status, (C, const fmi2Real *, size_t))                              \
-    X(GetDerivatives, fmi2Status, (C, fmi2Real *, size_t))                                         \
-    X(GetContinuousStates, fmi2Status, (C, fmi2Real *, size_t))                                    \
-    X(DoStep, fmi2Status, (C, fmi2Real, fmi2Real, fmi2Boolean))
+/* The FMI 2.0 types and functions, shared with fmi_script.c. */
+#include "fmi2_abi.h"
 
 #define MEMBER(name, ret, args) ret(*name) args;
 typedef struct {
