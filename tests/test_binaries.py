@@ -80,6 +80,8 @@ def pe_facts(data):
     assert isinstance(b, lief.PE.Binary), type(b)
     assert b.header.machine == lief.PE.Header.MACHINE_TYPES.AMD64
     assert b.header.has_characteristic(lief.PE.Header.CHARACTERISTICS.DLL)
+    # No link time in the header or the export table: the same sources give the same DLL.
+    assert b.header.time_date_stamps == 0 and b.get_export().timestamp == 0
     exports = sorted(e.name for e in b.get_export().entries)
     return exports, [i.name for i in b.imports]
 

@@ -340,6 +340,12 @@ impl Platform {
             }
             Build::Cargo => {
                 let mut cmd = crate::cargo();
+                if self.os == Os::Windows {
+                    // GNU ld stamps the link time into the PE header and the export table:
+                    // without this, no two builds of the DLL are the same bytes.
+                    let env = self.triple.to_uppercase().replace('-', "_");
+                    cmd.env(format!("CARGO_TARGET_{env}_RUSTFLAGS"), "-C link-arg=-Wl,--no-insert-timestamp");
+                }
                 cmd.args(["build", "--release", "-p", "vehicle-fmu", "--target", self.triple]);
                 cmd
             }
@@ -412,6 +418,14 @@ pub fn check(p: &Platform, bytes: &[u8], glibc_limit: Option<(u32, u32)>) -> Res
         (Os::Windows, Object::PE(pe)) => {
             if pe.header.coff_header.machine != goblin::pe::header::COFF_MACHINE_X86_64 || !pe.is_lib {
                 return Err(fail("not an x86-64 DLL".into()).into());
+            }
+            // A link time in the header would make every build's bytes differ.
+            if pe.header.coff_header.time_date_stamp != 0 {
+                return Err(fail(format!(
+                    "the DLL carries the link time {} in its header, so no two builds are the same bytes",
+                    pe.header.coff_header.time_date_stamp
+                ))
+                .into());
             }
             let exports = pe.exports.iter().map(|e| e.name.unwrap_or("<by ordinal>").to_string()).collect();
             let libraries = pe.libraries.iter().map(|s| s.to_string()).collect();
