@@ -27,7 +27,7 @@ body{font-family:system-ui,-apple-system,'Segoe UI',Roboto,sans-serif;margin:2em
 h1{margin-bottom:.2em}
 h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:1.6em}
 code{font-family:ui-monospace,Menlo,Consolas,monospace}
-pre.notes{white-space:pre-wrap;background:#f7f7f7;border:1px solid #ddd;padding:1em;font-size:.9em}
+pre{white-space:pre-wrap;background:#f7f7f7;border:1px solid #ddd;padding:1em;font-size:.9em}
 table{border-collapse:collapse;margin:.5em 0 1em;font-size:.92em}
 th,td{border:1px solid #ccc;padding:.25em .5em;text-align:left;vertical-align:top}
 th{background:#f0f0f0}
@@ -101,6 +101,31 @@ pub fn physics_notes(id: &str) -> Option<String> {
     Some(readme[a..b].to_string())
 }
 
+/// `notes` without the asides meant for developers: every parenthesis that names a `cargo`
+/// command (how a figure is reproduced) or an issue of the tracker.
+pub fn for_users(notes: &str) -> String {
+    let mut out = String::with_capacity(notes.len());
+    let mut rest = notes;
+    while let Some(open) = rest.find('(') {
+        let close = rest[open..].find(')').map(|k| open + k);
+        let aside = close.map(|c| &rest[open..=c]).filter(|a| {
+            !a[1..].contains('(') && (a.contains("`cargo ") || a.starts_with("(issue ") || a.contains(" issue "))
+        });
+        match (aside, close) {
+            (Some(_), Some(c)) => {
+                out.push_str(rest[..open].trim_end_matches(' '));
+                rest = &rest[c + 1..];
+            }
+            _ => {
+                out.push_str(&rest[..=open]);
+                rest = &rest[open + 1..];
+            }
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
 /// The whole page.
 pub fn document(model: &Model) -> String {
     let raw = &model.md.raw;
@@ -121,8 +146,7 @@ pub fn document(model: &Model) -> String {
         s,
         "<p>An FMI 2.0 FMU of the <code>vehicle-fmu</code> project. This page is generated from the \
          FMU's <code>modelDescription.xml</code>, which is the one source of truth of its interface. \
-         For the physics conventions (frames, signs, units, the equations and their sources) see \
-         <code>README.md</code> in the <code>vehicle-fmu</code> source repository.</p>"
+         The physics section below gives the equations, their sources and the conventions.</p>"
     )
     .unwrap();
 
@@ -171,11 +195,10 @@ pub fn document(model: &Model) -> String {
     s.push_str("<li><a href=\"#log-categories\">Log categories</a></li>\n");
     s.push_str("<li><a href=\"#default-experiment\">Default experiment</a></li>\n</ul>\n</nav>\n");
 
-    // The model's physics notes, the README's section for this model, verbatim.
+    // The model's physics notes, the README's section for this model, rendered for users.
     if let Some(notes) = &physics {
         s.push_str("<h2 id=\"physics\">Physics: state vector, equations, conventions</h2>\n");
-        s.push_str("<p>From the project's <code>README.md</code> (Markdown).</p>\n");
-        writeln!(s, "<pre class=\"notes\">{}</pre>", esc(notes.trim())).unwrap();
+        pulldown_cmark::html::push_html(&mut s, pulldown_cmark::Parser::new(&for_users(notes)));
     }
 
     // Variables, grouped by causality; together the groups list every variable.
@@ -228,6 +251,12 @@ mod tests {
     use super::*;
 
     #[test]
+    fn developer_asides_are_left_out() {
+        let notes = "Energy is kept (`cargo test --test x`). Low speed (issue 3): f(x) (as ever).";
+        assert_eq!(for_users(notes), "Energy is kept. Low speed: f(x) (as ever).");
+    }
+
+    #[test]
     fn escapes_markup() {
         assert_eq!(esc("a<b & \"c\" >= 'd'"), "a&lt;b &amp; &quot;c&quot; &gt;= &#39;d&#39;");
     }
@@ -242,7 +271,18 @@ mod tests {
                 let row = format!("<tr id=\"var-{}\">", esc(&v.name));
                 assert_eq!(page.matches(&row).count(), 1, "variable {} must have one row", v.name);
             }
-            for tag in ["table", "tbody", "thead", "tr", "dl", "ul", "nav"] {
+            // The physics notes are HTML for users: rendered Markdown, without the
+            // repository's commands, paths or issue numbers.
+            assert!(
+                page.contains("<h2 id=\"physics\">") && page.contains("<p>") && page.contains("<code>"),
+                "{}",
+                model.id()
+            );
+            for developer_text in ["`", "cargo ", "../", "shared/seeds", "(issue", "<!--"] {
+                let body = &page[page.find("<body>").unwrap()..];
+                assert!(!body.contains(developer_text), "{}: {developer_text:?} in the page", model.id());
+            }
+            for tag in ["table", "tbody", "thead", "tr", "dl", "ul", "ol", "nav", "p"] {
                 let open = page.matches(&format!("<{tag}>")).count() + page.matches(&format!("<{tag} ")).count();
                 let close = page.matches(&format!("</{tag}>")).count();
                 assert_eq!(open, close, "{}: <{tag}> is not balanced", model.id());
