@@ -829,6 +829,10 @@ impl Instance {
         // A time fmi2DoStep could have reached: not past the stopTime. (Model exchange's
         // time is the host's integrator's, which may evaluate past it.)
         let co_simulation = s.fmu_type == FmuType::CoSimulation;
+        // fmi2SetupExperiment takes a stopTime of +inf (no end), never NaN or -inf.
+        if let Some(stop) = s.stop_time.filter(|&stop| !(stop > f64::NEG_INFINITY)) {
+            return self.error(&format!("{f}: stopTime = {stop} of the state is not a time"));
+        }
         if let Some(stop) = s.stop_time.filter(|&stop| co_simulation && passes_stop(s.time, stop)) {
             return self.error(&format!(
                 "{f}: stopTime = {} of the state is before its time {}",
