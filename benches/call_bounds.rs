@@ -5,16 +5,17 @@
 //!
 //! Run: `cargo bench --bench call_bounds`. Steps are exact; times are this machine's.
 
-use std::ffi::{c_void, CString};
+// The tests' host: a logger that collects, instantiation and initialization.
+#[path = "../tests/common/mod.rs"]
+mod common;
 
+use common::{Host, CS};
 use vehicle_fmu::fmi::exports::*;
 use vehicle_fmu::fmi::instance::Instance;
 use vehicle_fmu::fmi::types::*;
 use vehicle_fmu::models::double_track::md as dt;
 use vehicle_fmu::models::ode::{step_budget, MAX_COMMUNICATION_STEP};
 use vehicle_fmu::models::single_track::md as st;
-
-unsafe extern "C" fn quiet(_: *mut c_void, _: Fmi2String, _: i32, _: Fmi2String, _: Fmi2String, _: Fmi2String) {}
 
 fn cpu_seconds() -> f64 {
     let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
@@ -25,23 +26,6 @@ fn cpu_seconds() -> f64 {
 
 fn steps(c: Fmi2Component) -> u64 {
     unsafe { with_instance(c, Instance::stats) }.expect("live").steps
-}
-
-/// An initialized co-simulation instance of `guid` with `start` set before initialization.
-fn ready(cb: &Fmi2CallbackFunctions, guid: &str, start: &[(u32, f64)]) -> Fmi2Component {
-    ready_tol(cb, guid, start, None)
-}
-
-fn ready_tol(cb: &Fmi2CallbackFunctions, guid: &str, start: &[(u32, f64)], tol: Option<f64>) -> Fmi2Component {
-    let guid = CString::new(guid).unwrap();
-    let c = unsafe { fmi2Instantiate(c"bench".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), cb, 0, 0) };
-    unsafe { fmi2SetupExperiment(c, tol.is_some() as i32, tol.unwrap_or(0.0), 0.0, 0, 0.0) };
-    for &(vr, v) in start {
-        assert_eq!(unsafe { fmi2SetReal(c, &vr, 1, &v) }, 0);
-    }
-    unsafe { fmi2EnterInitializationMode(c) };
-    assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0);
-    c
 }
 
 /// Times one fmi2DoStep and prints it.
@@ -57,22 +41,12 @@ fn time_step(what: &str, c: Fmi2Component, t: f64, h: f64) {
 }
 
 fn main() {
-    let logger: Fmi2CallbackLogger = unsafe {
-        std::mem::transmute::<
-            unsafe extern "C" fn(*mut c_void, Fmi2String, i32, Fmi2String, Fmi2String, Fmi2String),
-            Fmi2CallbackLogger,
-        >(quiet)
-    };
-    let cb = Fmi2CallbackFunctions {
-        logger: Some(logger),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
+    let host = Host::new();
+    let ready = |guid: &str, start: &[(u32, f64)]| host.ready_model(CS, guid, start, None);
+    let ready_tol = |guid: &str, start: &[(u32, f64)], tol| host.ready_model(CS, guid, start, tol);
     // DoubleTrack after 3.56 s of a 0.04 rad, 0.7 Hz sine steer.
     let sine = || {
-        let c = ready(&cb, dt::GUID, &[]);
+        let c = ready(dt::GUID, &[]);
         for k in 0..356 {
             let t = k as f64 * 0.01;
             let d = [0.04 * (2.0 * std::f64::consts::PI * 0.7 * t).sin(); 2];
@@ -85,23 +59,23 @@ fn main() {
     time_step("DoubleTrack, sine steer state at 3.56 s", c, 3.56, 1e9);
     time_step("DoubleTrack, sine steer state at 3.56 s", c, 3.56, MAX_COMMUNICATION_STEP);
     unsafe { fmi2FreeInstance(c) };
-    let c = ready(&cb, dt::GUID, &[(dt::vr::Q, 20.0)]);
+    let c = ready(dt::GUID, &[(dt::vr::Q, 20.0)]);
     time_step("DoubleTrack, pitch rate q = 20 rad/s at the start (its max)", c, 0.0, 0.01);
     unsafe { fmi2FreeInstance(c) };
-    let c = ready(&cb, dt::GUID, &[(dt::vr::Q, 20.0), (dt::vr::P, 20.0), (dt::vr::R, 20.0)]);
+    let c = ready(dt::GUID, &[(dt::vr::Q, 20.0), (dt::vr::P, 20.0), (dt::vr::R, 20.0)]);
     time_step("DoubleTrack, p = q = r = 20 rad/s at the start", c, 0.0, MAX_COMMUNICATION_STEP);
     unsafe { fmi2FreeInstance(c) };
-    let c = ready(&cb, dt::GUID, &[(dt::vr::TAU_DRIVE_RL, 1e5), (dt::vr::TAU_DRIVE_RR, 1e5)]);
+    let c = ready(dt::GUID, &[(dt::vr::TAU_DRIVE_RL, 1e5), (dt::vr::TAU_DRIVE_RR, 1e5)]);
     time_step("DoubleTrack, rear drive torques 1e5 N.m (their max)", c, 0.0, MAX_COMMUNICATION_STEP);
     unsafe { fmi2FreeInstance(c) };
     let rates = [(dt::vr::Q, 20.0), (dt::vr::P, 20.0), (dt::vr::R, 20.0)];
-    let c = ready_tol(&cb, dt::GUID, &rates, Some(1e-10));
+    let c = ready_tol(dt::GUID, &rates, Some(1e-10));
     time_step("DoubleTrack, p = q = r = 20 rad/s, tolerance 1e-10", c, 0.0, MAX_COMMUNICATION_STEP);
     unsafe { fmi2FreeInstance(c) };
-    let c = ready(&cb, st::GUID, &[]);
+    let c = ready(st::GUID, &[]);
     time_step("SingleTrack, coasting from 20 m/s", c, 0.0, MAX_COMMUNICATION_STEP);
     unsafe { fmi2FreeInstance(c) };
-    let c = ready(&cb, st::GUID, &[(st::vr::R, 20.0)]);
+    let c = ready(st::GUID, &[(st::vr::R, 20.0)]);
     time_step("SingleTrack, yaw rate 20 rad/s at the start", c, 0.0, MAX_COMMUNICATION_STEP);
     unsafe { fmi2FreeInstance(c) };
 }

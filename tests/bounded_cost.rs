@@ -19,10 +19,7 @@ fn steps(c: Fmi2Component) -> u64 {
 
 /// A DoubleTrack co-simulation instance after `n` 10 ms steps of a 0.7 Hz sine steer.
 fn double_track_after(host: &Host, n: usize) -> Fmi2Component {
-    let c = host.instantiate_model(CS, dt::GUID);
-    assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, 0);
-    assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
-    assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0, "{}", host.last());
+    let c = host.ready_model(CS, dt::GUID, &[], None);
     for k in 0..n {
         let t = k as f64 * 0.01;
         let delta = 0.04 * (2.0 * std::f64::consts::PI * 0.7 * t).sin();

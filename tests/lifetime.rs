@@ -46,10 +46,7 @@ static A: Counting = Counting;
 /// Instantiates, initializes and steps once, opens `open` FMU states (one of them
 /// deserialized), and frees the instance without freeing the states.
 fn cycle(host: &Host, guid: &str, open: usize) {
-    let c = host.instantiate_model(CS, guid);
-    assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, 0);
-    assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, 0);
-    assert_eq!(unsafe { fmi2ExitInitializationMode(c) }, 0);
+    let c = host.ready_model(CS, guid, &[], None);
     assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.01, 1) }, 0);
     let mut states = vec![std::ptr::null_mut(); open];
     for s in states.iter_mut() {

@@ -287,6 +287,15 @@ impl Instance {
         Ok(())
     }
 
+    /// The first of `model`'s continuous states outside its declared range, described.
+    fn states_out_of_range(&self, model: &dyn Model) -> Option<String> {
+        let indices = model.state_indices();
+        let mut x = [0.0; 64];
+        let x = x.get_mut(..indices.len()).expect("no model has more than 64 states");
+        model.states(x);
+        state_out_of_range(self.info.variables, indices, x)
+    }
+
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
         let f = "fmi2ExitInitializationMode";
         self.check_values(f, &self.values, true)?;
@@ -306,11 +315,7 @@ impl Instance {
         }
         // The initial state itself within the states' ranges (v = 150 m/s at beta = 0.9
         // rad is in v's range but not the lateral speed's).
-        let indices = model.state_indices();
-        let mut x = [0.0; 64];
-        let x = x.get_mut(..indices.len()).expect("no model has more than 64 states");
-        model.states(x);
-        if let Some(what) = state_out_of_range(self.info.variables, indices, x) {
+        if let Some(what) = self.states_out_of_range(&*model) {
             return self.error(&format!("{f}: the initial state's {what}"));
         }
         self.values = values;
@@ -818,11 +823,7 @@ impl Instance {
         if !matches!(s.state, State::Instantiated | State::InitializationMode) {
             self.check_values(f, &s.values, !s.outputs_stale)?;
             // The integrator's own copy of the state too, which the values only mirror.
-            let indices = s.model.state_indices();
-            let mut x = [0.0; 64];
-            let x = x.get_mut(..indices.len()).expect("no model has more than 64 states");
-            s.model.states(x);
-            if let Some(what) = state_out_of_range(self.info.variables, indices, x) {
+            if let Some(what) = self.states_out_of_range(&*s.model) {
                 return self.error(&format!("{f}: the state's {what}"));
             }
         }

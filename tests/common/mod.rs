@@ -67,9 +67,15 @@ impl Host {
         c
     }
 
-    /// An instance after initialization with the given start values and parameters.
+    /// A SingleTrack instance after initialization with the given start values and parameters.
     pub fn ready(&self, kind: i32, start: &[(u32, f64)], tolerance: Option<f64>) -> Fmi2Component {
-        let c = self.instantiate(kind);
+        self.ready_model(kind, md::GUID, start, tolerance)
+    }
+
+    /// An instance of the model whose GUID is `guid` after initialization with the given
+    /// start values and parameters.
+    pub fn ready_model(&self, kind: i32, guid: &str, start: &[(u32, f64)], tolerance: Option<f64>) -> Fmi2Component {
+        let c = self.instantiate_model(kind, guid);
         let (def, tol) = (tolerance.is_some() as i32, tolerance.unwrap_or(0.0));
         assert_eq!(unsafe { fmi2SetupExperiment(c, def, tol, 0.0, 0, 0.0) }, 0);
         for &(r, v) in start {
