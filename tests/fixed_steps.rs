@@ -51,6 +51,7 @@ fn sine(host: &Host, c: Fmi2Component, steer: &[u32], r: u32, from: u64, calls: 
             jac_evals: now.jac_evals - before.jac_evals,
             lu: now.lu - before.lu,
             time_derivative_evals: 0,
+            linear_parts: now.linear_parts - before.linear_parts,
             fallbacks: now.fallbacks - before.fallbacks,
         };
         out.push((d, get(c, r)));
@@ -85,7 +86,8 @@ fn the_default_is_error_control_and_fixed_steps_pin_the_work_of_every_call() {
             let c = ready(&host, md::GUID, fixed_vr, Some(n), tolerance);
             let n = n as u64;
             for (k, (s, r)) in sine(&host, c, &[vr::DELTA_F], vr::R, 0, 200, h).into_iter().enumerate() {
-                let want = Stats { steps: n, jac_evals: 1, rhs_evals: 3 * n + (n - 1), ..Stats::default() };
+                let want =
+                    Stats { steps: n, jac_evals: 1, linear_parts: 1, rhs_evals: 3 * n + (n - 1), ..Stats::default() };
                 assert_eq!(s, want, "n = {n}, h = {h}, call {k}");
                 assert!(r.is_finite());
             }
@@ -104,7 +106,10 @@ fn double_track_takes_the_same_fixed_work_per_call() {
         let steer = [dt::vr::DELTA_FL, dt::vr::DELTA_FR];
         for (s, r) in sine(&host, c, &steer, dt::vr::R, 0, 100, 0.01) {
             let n = n as u64;
-            assert_eq!(s, Stats { steps: n, jac_evals: 1, rhs_evals: 3 * n + (n - 1), ..Stats::default() });
+            assert_eq!(
+                s,
+                Stats { steps: n, jac_evals: 1, linear_parts: 1, rhs_evals: 3 * n + (n - 1), ..Stats::default() }
+            );
             assert!(r.is_finite());
         }
         unsafe { fmi2FreeInstance(c) };

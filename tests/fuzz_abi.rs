@@ -306,7 +306,7 @@ fn status_name(s: Option<i32>) -> String {
     }
 }
 
-// ----- the layout of a serialized FMU state (src/fmi/snapshot.rs, format 5) -----------
+// ----- the layout of a serialized FMU state (src/fmi/snapshot.rs, format 6) -----------
 
 #[derive(Clone, Copy, PartialEq, Debug)]
 enum FieldKind {
@@ -390,17 +390,13 @@ fn fields(b: &[u8], nvars: usize, nx: usize, nu: usize) -> Option<Vec<Field>> {
     w.array(nvars, FieldKind::Finite, "values");
     w.array(nu, FieldKind::Bool, "input-derivative flags");
     // The exponential integrator's kept linearization: a flag, then (if 1) the Jacobian
-    // block over the states before the pose (K = nx - 3: 5 and 11) and its first step size;
-    // the last step's inputs, input derivatives and step size.
+    // block over the states before the pose (K = nx - 3: 5 and 11) and its first step size.
     let kept = b.get(w.off) == Some(&1);
     w.push(FieldKind::Bool, "model: ETDRK4 kept-linearization flag", 0);
     if kept {
         w.array((nx - 3) * (nx - 3), FieldKind::Finite, "model: ETDRK4 kept Jacobian block");
         w.push(FieldKind::Finite, "model: ETDRK4 kept first step size", 0);
     }
-    w.array(nu, FieldKind::Finite, "model: last step's inputs");
-    w.array(nu, FieldKind::Finite, "model: last step's input derivatives");
-    w.push(FieldKind::Finite, "model: last communication step size", 0);
     w.array(nx, FieldKind::Finite, "model: continuous states");
     w.push(FieldKind::Finite, "model: RODAS4 rtol", 0);
     w.array(nx, FieldKind::Finite, "model: RODAS4 atol");
@@ -408,12 +404,12 @@ fn fields(b: &[u8], nvars: usize, nx: usize, nu: usize) -> Option<Vec<Field>> {
     w.push(FieldKind::Count, "model: RODAS4 max_steps", 0);
     w.push(FieldKind::Finite, "model: RODAS4 h", 0);
     w.push(FieldKind::Finite, "model: RODAS4 h_first", 0);
-    for i in 0..6 {
+    for i in 0..7 {
         w.push(FieldKind::Count, "model: RODAS4 counters", i);
     }
     w.push(FieldKind::Finite, "model: ETDRK4 h", 0);
     w.push(FieldKind::Finite, "model: ETDRK4 h_first", 0);
-    for i in 0..6 {
+    for i in 0..7 {
         w.push(FieldKind::Count, "model: ETDRK4 counters", i);
     }
     for i in 0..3 {
@@ -2102,7 +2098,7 @@ impl Fuzzer {
                 None => {
                     self.note(
                         "layout",
-                        "the serialized state's layout is not format 5's as this test knows it: field edits are off"
+                        "the serialized state's layout is not format 6's as this test knows it: field edits are off"
                             .into(),
                     );
                     foreign_type(&b, &mut invalid);

@@ -54,33 +54,37 @@ fn tight_tolerance_runs_rodas4_with_few_rejected_steps() {
     assert_eq!(s.jac_evals, s.steps, "{s:?}");
 }
 
-/// A held 2 deg steer from 20 m/s (the step steer after its step), `calls` 10 ms steps
-/// from `from`, on instance `c`.
-fn held_steer(host: &Host, c: vehicle_fmu::fmi::types::Fmi2Component, from: u64, calls: u64) -> Vec<f64> {
+/// A held 2 deg steer from 20 m/s (the step steer after its step), `calls` communication
+/// steps of `h` from call `from`, on instance `c`: the yaw rate after each.
+fn held_steer(host: &Host, c: vehicle_fmu::fmi::types::Fmi2Component, from: u64, calls: u64, h: f64) -> Vec<f64> {
     let mut r = Vec::new();
     for k in from..from + calls {
         set(host, c, vr::DELTA_F, 2f64.to_radians());
-        assert_eq!(unsafe { fmi2DoStep(c, k as f64 * 0.01, 0.01, 1) }, 0, "{}", host.last());
+        assert_eq!(unsafe { fmi2DoStep(c, k as f64 * h, h, 1) }, 0, "{}", host.last());
         r.push(get(c, vr::R));
     }
     r
 }
 
+fn stats(c: vehicle_fmu::fmi::types::Fmi2Component) -> Stats {
+    // SAFETY: the component is this library's `Instance`, alive until freed.
+    unsafe { with_instance(c, Instance::stats) }.expect("a live instance")
+}
+
 #[test]
-fn held_inputs_linearize_every_call_and_a_restored_state_continues_bit_for_bit() {
+fn held_inputs_keep_the_linear_part_within_its_drift_and_a_restored_state_continues_bit_for_bit() {
     use vehicle_fmu::fmi::types::Fmi2Byte;
+    // Inputs held, 1 ms steps: every call takes the Jacobian at its start (the drift
+    // check), and its split and phi functions are made anew only where the kept ones have
+    // drifted past Etdrk4::max_drift: measured 172 linear parts in 2,000 calls (with
+    // max_drift 0, 2,000; at 10 ms steps the drift of one call, about 0.1, is past the
+    // bound, and 191 of 202).
     let host = Host::new();
     let c = host.ready(CS, &[], None);
-    held_steer(&host, c, 0, 200);
-    let s = unsafe { with_instance(c, Instance::stats) }.unwrap();
-    // Inputs and step size unchanged: with REUSE_HELD_LINEARIZATION off every call takes
-    // its linear part anew (at least one Jacobian per call), so that the trajectory does
-    // not depend on the master's call history.
-    if vehicle_fmu::models::ode::REUSE_HELD_LINEARIZATION {
-        assert!(s.jac_evals * 4 < 200, "{s:?}");
-    } else {
-        assert!(s.jac_evals >= 200, "{s:?}");
-    }
+    let (h, calls) = (0.001, 2000);
+    held_steer(&host, c, 0, calls, h);
+    let s = stats(c);
+    assert!(s.jac_evals >= calls && s.linear_parts * 5 < calls, "{s:?}");
     assert_eq!(s.fallbacks, 0, "{s:?}");
     // The kept linearization is part of the FMU state: serialize, go on, restore the blob
     // into a fresh instance, go on the same way: the same numbers, bit for bit.
@@ -90,7 +94,9 @@ fn held_inputs_linearize_every_call_and_a_restored_state_continues_bit_for_bit()
     assert_eq!(unsafe { fmi2SerializedFMUstateSize(c, st, &mut n) }, 0);
     let mut blob = vec![0u8; n];
     assert_eq!(unsafe { fmi2SerializeFMUstate(c, st, blob.as_mut_ptr() as *mut Fmi2Byte, n) }, 0);
-    let first = held_steer(&host, c, 200, 100);
+    let first = held_steer(&host, c, calls, 500, h);
+    let s2 = stats(c);
+    assert!((s2.linear_parts - s.linear_parts) * 5 < 500, "the continuation made a linear part per call: {s2:?}");
     let d = host.ready(CS, &[], None);
     let mut sd: vehicle_fmu::fmi::types::Fmi2FmuState = std::ptr::null_mut();
     assert_eq!(
@@ -100,11 +106,45 @@ fn held_inputs_linearize_every_call_and_a_restored_state_continues_bit_for_bit()
         host.last()
     );
     assert_eq!(unsafe { fmi2SetFMUstate(d, sd) }, 0, "{}", host.last());
-    let second = held_steer(&host, d, 200, 100);
+    let second = held_steer(&host, d, calls, 500, h);
     assert_eq!(
         first.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
         second.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
     );
     unsafe { fmi2FreeInstance(c) };
     unsafe { fmi2FreeInstance(d) };
+}
+
+#[test]
+fn a_step_size_that_differs_by_rounding_changes_no_decision() {
+    // fmpy passes h = 0.001 at every point; libcosim keeps time in integer nanoseconds and
+    // passes t(k+1) - t(k) in doubles, which differs from 0.001 in its last bits. The kept
+    // linear part's use depends on its drift, not on the bits of h, and a last step that
+    // differs from the kept step size by rounding takes that size: the same work (phi
+    // functions made 672 times in both runs; 1,850 times with the rounded h where the last
+    // step keeps its own size), and the same trajectory up to rounding (the old rule, reuse
+    // only where h was exactly the previous call's, set libcosim and fmpy 1.2e-6 of a
+    // signal's range apart).
+    let host = Host::new();
+    let run = |rounded: bool| {
+        let c = host.ready(CS, &[], None);
+        let mut yaw = Vec::new();
+        for k in 0..3000u64 {
+            let t = k as f64 * 1e-3;
+            let h = if rounded { ((k + 1) * 1_000_000) as f64 * 1e-9 - (k * 1_000_000) as f64 * 1e-9 } else { 1e-3 };
+            set(&host, c, vr::DELTA_F, 2f64.to_radians() * (std::f64::consts::PI * t).sin());
+            assert_eq!(unsafe { fmi2DoStep(c, t, h, 1) }, 0, "{}", host.last());
+            yaw.push(get(c, vr::R));
+        }
+        let s = stats(c);
+        unsafe { fmi2FreeInstance(c) };
+        (s, yaw)
+    };
+    let (exact, r_exact) = run(false);
+    let (rounded, r_rounded) = run(true);
+    assert_eq!(exact, rounded);
+    assert!(exact.linear_parts * 2 < 3000, "the kept linear part hardly served: {exact:?}");
+    let range = r_exact.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+    let worst = r_exact.iter().zip(&r_rounded).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(worst <= 1e-12 * range, "{worst:e} of {range:e}");
 }

@@ -11,7 +11,7 @@
 //! ```text
 //! offset  size  field
 //!      0     8  magic "VFMUSTAT"
-//!      8     4  format version (u32, currently 5)
+//!      8     4  format version (u32, currently 6)
 //!     12     8  total length in bytes, header included (u64)
 //!     20     8  FNV-1a 64 checksum of every byte from offset 28 on (u64)
 //!     28        model identifier (u32 length + UTF-8), GUID (u32 length + UTF-8),
@@ -30,7 +30,9 @@ use crate::models::{Model, ModelInfo};
 pub const MAGIC: &[u8; 8] = b"VFMUSTAT";
 /// Version of the serialized format this library writes and reads.
 /// 5: the exponential integrator's kept linearization and the call it is keyed to (issue 16).
-pub const FORMAT_VERSION: u32 = 5;
+/// 6: the kept linearization alone (kept by its drift from the Jacobian, not by the
+/// call's inputs), and a seventh work counter, the linear parts made.
+pub const FORMAT_VERSION: u32 = 6;
 /// Bytes before the checksummed part.
 pub const HEADER_LEN: usize = 28;
 

@@ -21,9 +21,11 @@
 //! `A` is the leading block of `J = df/dy` over the states `0..K`, `K = S + W` (where the
 //! block has a split, the matrix the split represents, within 1e-8 of the block: see
 //! [`Split`]), which the model orders first: `S` slow states, then `W` stiff ones (for SingleTrack the body
-//! velocities and the yaw rate, then the two wheel speeds). It is taken once per call, and
-//! again at a later point of the call where a step is rejected or the steps have shrunk
-//! to a quarter of the first one tried with it; it is zero elsewhere: the other states
+//! velocities and the yaw rate, then the two wheel speeds). The Jacobian is taken once per
+//! call; `A` is the previous call's where that one is within [`MAX_LINEAR_DRIFT`] of it
+//! ([`drift`]; its split and phi functions then serve again), else the new block. `A` is
+//! taken anew at a later point of the call where a step is rejected or the steps have
+//! shrunk to a quarter of the first one tried with it. It is zero elsewhere: the other states
 //! (the pose) are treated explicitly. With `Z` that block,
 //!
 //! ```text
@@ -228,7 +230,17 @@ pub struct Etdrk4<const N: usize, const S: usize, const W: usize, const K: usize
     /// real-time use); nothing is kept for the next call, and the step-size proposals are
     /// left as they are. `0` (the default): error control.
     pub fixed_steps: u64,
+    /// A call keeps the previous call's linear part while its [`drift`] from the Jacobian
+    /// at the call's start is below this (default: [`MAX_LINEAR_DRIFT`]; 0: never): see
+    /// [`Etdrk4::integrate_with`].
+    pub max_drift: f64,
 }
+
+/// The default of [`Etdrk4::max_drift`]: the bound on `h |J - A|` (scaled by the states'
+/// error weights, [`drift`]) below which a kept linear part is used instead of the one at
+/// the call's start. Measured on the benchmark's manoeuvres (`cargo xtask bench`,
+/// docs/performance.md).
+pub const MAX_LINEAR_DRIFT: f64 = 0.05;
 
 /// A linearization: the Jacobian block it was made from (what is serialized: the split and
 /// the phi functions are pure functions of it and of the step size, so a restored instance
@@ -309,12 +321,46 @@ impl<const S: usize, const W: usize, const K: usize> Linearizations<S, W, K> {
     }
 }
 
-/// A call keeps its linear part for the next call only where it took at most this many
-/// attempted steps: the step controller's own verdict that the linearization still serves
-/// (a stale one shows as smaller steps or a rejection, and the next call then linearizes
-/// afresh). Measured on the benchmark's manoeuvres (`cargo xtask bench`,
-/// docs/performance.md).
-pub const KEEP_MAX_ATTEMPTS: u64 = 1;
+/// Makes `slot` the linearization of the Jacobian block `z` (no step tried with it yet),
+/// in place where the slot has been used before (every call after the first), and gives
+/// its block.
+fn install<'a, const S: usize, const W: usize, const K: usize>(
+    slot: &'a mut Option<Linearization<S, W, K>>,
+    z: &Mat<K>,
+) -> &'a Block<S, W, K> {
+    let l = match slot {
+        Some(l) => {
+            (l.z, l.first_h) = (*z, f64::INFINITY);
+            l.block.rebuild(z);
+            l
+        }
+        None => slot.insert(Linearization { z: *z, block: Block::from_block(z), first_h: f64::INFINITY }),
+    };
+    &l.block
+}
+
+/// How far the linear part `a` is from the Jacobian block `z` over a step of `h`, in the
+/// states' error scales `scale` (rtol's and atol's weights of each state):
+///
+/// ```text
+/// drift = h ||D^-1 (z - a) D||_inf,  D = diag(scale)
+/// ```
+///
+/// the largest rate, per unit of the scaled state, that the explicit remainder takes on
+/// because `A` is not the Jacobian, times the step: ETDRK4 is consistent with any `A` (what
+/// `A` misses goes to the remainder) and stays stable and accurate while this is small.
+/// The norm, not a bound of the spectral radius such as `||M^4||^(1/4)`: that one let the
+/// wheels' changing coupling to the body speed (a large `d(omega')/d v_x` that moves no
+/// eigenvalue) pass, and the last-stage estimate then missed the error (the 10 ms sine
+/// steer 7.2e-6 off at rtol 1e-6 instead of 3.2e-7; docs/performance.md).
+pub fn drift<const K: usize>(z: &Mat<K>, a: &Mat<K>, scale: &[f64; K], h: f64) -> f64 {
+    let mut worst = 0.0f64;
+    for i in 0..K {
+        let row: f64 = (0..K).map(|j| (z[i][j] - a[i][j]).abs() * scale[j]).sum();
+        worst = worst.max(row / scale[i]);
+    }
+    h * worst
+}
 
 impl<const N: usize, const S: usize, const W: usize, const K: usize> Default for Etdrk4<N, S, W, K> {
     fn default() -> Self {
@@ -327,6 +373,7 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Default for
             h_first: 0.0,
             stats: Stats::default(),
             fixed_steps: 0,
+            max_drift: MAX_LINEAR_DRIFT,
         }
     }
 }
@@ -357,18 +404,20 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         y: &SVector<f64, N>,
         slot: &mut Option<Linearization<S, W, K>>,
     ) -> Result<SVector<f64, N>, Failure> {
+        let (f, z) = self.block_jacobian(sys, t, y)?;
+        self.stats.linear_parts += 1;
+        Ok(f - install(slot, &z).apply(y))
+    }
+
+    /// `f` and the Jacobian's leading `K x K` block at `(t, y)`, counted.
+    fn block_jacobian<Sys: OdeSystem<N>>(
+        &mut self,
+        sys: &Sys,
+        t: f64,
+        y: &SVector<f64, N>,
+    ) -> Result<(SVector<f64, N>, Mat<K>), Failure> {
         let (f, j) = self.checked_jacobian(sys, t, y)?;
-        let z: Mat<K> = std::array::from_fn(|r| std::array::from_fn(|c| j[(r, c)]));
-        // In place where the slot has been used before (every call after the first).
-        let l = match slot {
-            Some(l) => {
-                (l.z, l.first_h) = (z, f64::INFINITY);
-                l.block.rebuild(&z);
-                l
-            }
-            None => slot.insert(Linearization { z, block: Block::from_block(&z), first_h: f64::INFINITY }),
-        };
-        Ok(f - l.block.apply(y))
+        Ok((f, std::array::from_fn(|r| std::array::from_fn(|c| j[(r, c)]))))
     }
 
     /// Integrates `y` from `t0` to exactly `t1` with the Jacobian's block over the states
@@ -386,13 +435,13 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         self.integrate_with(sys, y, t0, t1, &mut lin, false).map(|_| ())
     }
 
-    /// As [`Etdrk4::integrate`], starting from the kept linearization of `lin` where
-    /// `reuse` is true and it has one (one right-hand side for the remainder at `t0`
-    /// instead of a Jacobian, a split and phi functions, and the phi functions cached where
-    /// the step size is the one it was last used with), else from one taken at `t0`. The
-    /// [`Keep`] returned names the linear part this call ended with where it took at most
-    /// [`KEEP_MAX_ATTEMPTS`] attempted steps (under error control), else none; the caller
-    /// commits it with [`Linearizations::commit`] where its step as a whole succeeds.
+    /// As [`Etdrk4::integrate`], with `lin`'s kept linear part where `reuse` is true, it
+    /// has one and it is close to the Jacobian at `t0`: within [`Etdrk4::max_drift`] by
+    /// [`drift`] over the first step. The Jacobian is taken at `t0` either way; a kept
+    /// linear part saves its split and phi functions (the phi functions where the step
+    /// size is the one they were last made for). The [`Keep`] returned names the linear
+    /// part this call ended with; the caller commits it with [`Linearizations::commit`]
+    /// where its step as a whole succeeds.
     pub fn integrate_with<Sys: OdeSystem<N>>(
         &mut self,
         sys: &Sys,
@@ -413,29 +462,6 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         // New linearizations go to the slot that is not the kept one, which stays as it
         // was for the caller to keep where this call fails.
         let fresh = if lin.kept == Some(0) { 1 } else { 0 };
-        // The slot of A (and of the block it was made from), and n(t, yn), valid for the
-        // current yn: the kept linearization where the caller allows it, else taken here.
-        // A kept A was not taken here (a_at NaN): a rejected step takes it anew, as the
-        // steps' shrinking does.
-        let mut a_at; // where A was taken (NaN: in an earlier call)
-        let mut a_h; // the first step tried with it (infinite: none yet)
-        let mut cur;
-        let mut fn0 = match lin.kept.filter(|_| reuse) {
-            Some(k) => {
-                let f = sys.rhs(t0, y);
-                self.stats.rhs_evals += 1;
-                if let Some(component) = first_non_finite(&f) {
-                    return Err(Failure::NonFinite { t: t0, component });
-                }
-                let Some(l) = &lin.slots[k] else { unreachable!("a kept slot holds a linearization") };
-                (a_at, a_h, cur) = (f64::NAN, l.first_h, k);
-                f - l.block.apply(y)
-            }
-            None => {
-                (a_at, a_h, cur) = (t0, f64::INFINITY, fresh);
-                self.linearize(sys, t0, y, &mut lin.slots[fresh])?
-            }
-        };
         let (mut t, mut yn) = (t0, *y);
         // A proposal below the time's resolution here (left by a tiny first call) is
         // no proposal: it could only fail as too small a step.
@@ -444,6 +470,28 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         if usable(self.h_first) {
             h = h.min(self.h_first);
         }
+        // The Jacobian block at t0, and A: the kept linear part where the caller allows it
+        // and it has drifted less than max_drift from that block over the first step
+        // (then its split and phi functions serve again), else that block's. The slot of
+        // A (and of the block it was made from), where A was taken (NaN: in an earlier
+        // call; a rejected step then takes it anew, as the steps' shrinking does) and the
+        // first step tried with it (infinite: none yet).
+        let (f0, z0) = self.block_jacobian(sys, t0, y)?;
+        let first_step = span / (span / h * (1.0 - 1e-12)).ceil().max(1.0);
+        let scale: [f64; K] = std::array::from_fn(|i| self.rtol * self.rtol_weight[i] * y[i].abs() + self.atol[i]);
+        let kept = lin.kept.filter(|&k| {
+            reuse && lin.slots[k].as_ref().is_some_and(|l| drift(&z0, &l.z, &scale, first_step) < self.max_drift)
+        });
+        let (mut a_at, mut a_h, mut cur) = match kept {
+            Some(k) => (f64::NAN, lin.slots[k].as_ref().map_or(f64::INFINITY, |l| l.first_h), k),
+            None => {
+                install(&mut lin.slots[fresh], &z0);
+                self.stats.linear_parts += 1;
+                (t0, f64::INFINITY, fresh)
+            }
+        };
+        let Some(l) = &lin.slots[cur] else { unreachable!("A's slot holds a linearization") };
+        let mut fn0 = f0 - l.block.apply(y);
         let mut h_first = None;
         let mut attempts = 0u64;
         let mut hs = 0.0; // the equal steps the rest of the interval is divided into; 0: divide
@@ -463,6 +511,13 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
                 if remaining - hs > 4.0 * f64::EPSILON * t1.abs().max(1.0) {
                     hs = remaining;
                 }
+            }
+            // The last step of a call whose length differs from the first step tried with a
+            // kept linear part by rounding only (a master passing t(k+1) - t(k) for h) is
+            // of that size, whose phi functions it holds: the same work, and the same
+            // trajectory, whichever way the master computes its step size.
+            if last && a_at.is_nan() && (hs - a_h).abs() <= 1e-10 * a_h {
+                hs = a_h;
             }
             if attempts >= self.max_steps {
                 return Err(Failure::TooManySteps { t, steps: attempts });
@@ -543,9 +598,6 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
             self.h_first = hf;
         }
         *y = yn;
-        if attempts > KEEP_MAX_ATTEMPTS {
-            return Ok(Keep(None));
-        }
         if let Some(l) = &mut lin.slots[cur] {
             l.first_h = a_h;
         }
@@ -807,6 +859,50 @@ mod tests {
             self.0.set(self.0.get() + 1);
             let rate = if self.0.get() == 1 { 0.0 } else { -5e4 };
             (self.rhs(t, y), SMatrix::<f64, 2, 2>::new(-0.5, 0.0, 1.0, rate))
+        }
+    }
+
+    /// y0' = -0.5 y0 + 1 (slow) and y1' = -2000 (1 + c t) y1 + y0 (stiff, its rate growing
+    /// by the fraction c per second).
+    struct Drifting(f64);
+    impl OdeSystem<2> for Drifting {
+        fn rhs(&self, t: f64, y: &SVector<f64, 2>) -> SVector<f64, 2> {
+            SVector::<f64, 2>::new(-0.5 * y[0] + 1.0, -2000.0 * (1.0 + self.0 * t) * y[1] + y[0])
+        }
+        fn jacobian(&self, t: f64, y: &SVector<f64, 2>) -> (SVector<f64, 2>, SMatrix<f64, 2, 2>) {
+            (self.rhs(t, y), SMatrix::<f64, 2, 2>::new(-0.5, 0.0, 1.0, -2000.0 * (1.0 + self.0 * t)))
+        }
+    }
+
+    #[test]
+    fn a_kept_linear_part_serves_until_it_drifts_past_the_bound() {
+        // 50 calls of 10 ms, one step each. The kept A's drift after k calls is the stiff
+        // rate's change times the step: 0.01 * 2000 * c * 0.01 k = 0.2 c k (the one entry
+        // that changes is on the diagonal, so the scales cancel). With c = 0 one linear
+        // part serves every call; with c = 0.01 the drift passes 0.05 after 25 calls, so
+        // A is made at the calls from t = 0 and t = 0.26; with c = 1 (0.2 per call) at
+        // every call; max_drift = 0 never keeps one.
+        for (c, max_drift, parts) in
+            [(0.0, MAX_LINEAR_DRIFT, 1), (0.01, MAX_LINEAR_DRIFT, 2), (1.0, MAX_LINEAR_DRIFT, 50), (0.0, 0.0, 50)]
+        {
+            let sys = Drifting(c);
+            let mut ig = Etdrk4::<2, 1, 1, 2> {
+                rtol: 1e-4,
+                atol: SVector::repeat(1e-6),
+                max_drift,
+                h: 0.01,
+                ..Default::default()
+            };
+            let mut lin = Linearizations::default();
+            let mut y = SVector::<f64, 2>::new(1.0, 0.0);
+            for k in 0..50 {
+                let t = k as f64 * 0.01;
+                let keep = ig.integrate_with(&sys, &mut y, t, t + 0.01, &mut lin, true).expect("a step");
+                lin.commit(keep);
+            }
+            assert_eq!((ig.stats.steps, ig.stats.rejected), (50, 0), "c = {c}: {:?}", ig.stats);
+            assert_eq!(ig.stats.jac_evals, 50, "c = {c}: one Jacobian per call, for the drift: {:?}", ig.stats);
+            assert_eq!(ig.stats.linear_parts, parts, "c = {c}, max_drift = {max_drift}: {:?}", ig.stats);
         }
     }
 

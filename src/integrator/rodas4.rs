@@ -66,6 +66,9 @@ pub struct Stats {
     pub lu: u64,
     /// Evaluations of `df/dt` (non-autonomous systems only).
     pub time_derivative_evals: u64,
+    /// Linear parts made from a new Jacobian block (the exponential integrator's splits
+    /// with their phi functions; a kept one that serves again costs none).
+    pub linear_parts: u64,
     /// Calls the exponential integrator gave back to RODAS4 (counted by the model that
     /// combines them; 0 for either integrator alone).
     pub fallbacks: u64,
@@ -81,6 +84,7 @@ impl std::ops::Add for Stats {
             jac_evals: self.jac_evals + o.jac_evals,
             lu: self.lu + o.lu,
             time_derivative_evals: self.time_derivative_evals + o.time_derivative_evals,
+            linear_parts: self.linear_parts + o.linear_parts,
             fallbacks: self.fallbacks + o.fallbacks,
         }
     }

@@ -202,13 +202,13 @@ fn read_counter(r: &mut Reader, what: &str) -> Result<u64, String> {
 
 /// An integrator's work counters, in the serialized FMU state.
 fn write_stats(w: &mut Writer, s: &Stats) {
-    for c in [s.steps, s.rejected, s.rhs_evals, s.jac_evals, s.lu, s.time_derivative_evals] {
+    for c in [s.steps, s.rejected, s.rhs_evals, s.jac_evals, s.lu, s.time_derivative_evals, s.linear_parts] {
         w.u64(c);
     }
 }
 
 fn read_stats(r: &mut Reader, whose: &str) -> Result<Stats, String> {
-    let mut c = [0u64; 6];
+    let mut c = [0u64; 7];
     for (i, v) in c.iter_mut().enumerate() {
         *v = read_counter(r, &format!("{whose} counter {i}"))?;
     }
@@ -219,6 +219,7 @@ fn read_stats(r: &mut Reader, whose: &str) -> Result<Stats, String> {
         jac_evals: c[3],
         lu: c[4],
         time_derivative_evals: c[5],
+        linear_parts: c[6],
         fallbacks: 0,
     })
 }
@@ -241,29 +242,8 @@ pub struct OdeFmu<M, const N: usize, const NU: usize, const S: usize, const W: u
     backoff: u64,
     /// First time derivatives of the inputs (0: held), in force until set again.
     du: [f64; NU],
-    /// The inputs, their derivatives and the step size of the last communication step the
-    /// exponential integrator ended (`h = 0`: none): its kept linearization is reused
-    /// while they are unchanged ([`REUSE_ACROSS_INPUT_CHANGES`]).
-    last_u: [f64; NU],
-    last_du: [f64; NU],
-    last_h: f64,
     _model: PhantomData<fn() -> M>,
 }
-
-/// Whether the exponential integrator's linear part is reused across communication steps
-/// whose inputs changed (it is always reused where they did not, and the step size is the
-/// same). ETDRK4 stays consistent with any linear part, the rest going to the explicit
-/// remainder; error control and the rule that takes it anew at a rejected or shrunk step
-/// keep it stable. Measured (`cargo xtask bench`, docs/performance.md).
-pub const REUSE_ACROSS_INPUT_CHANGES: bool = false;
-
-/// Whether a call may keep the previous call's linear part at all (inputs and step size
-/// unchanged). Off: measured, it saves 35 % of the work on held inputs (step steer 22.1 ->
-/// 14.3 M instructions), but the results then depend on the master's call history (libcosim
-/// and fmpy, the same inputs, differ by 1.2e-6 of lambda's range instead of 2.5e-12), and
-/// ETDRK4's estimate misses part of the error of a kept linear part (step steer at rtol
-/// 1e-7: 1.1e-6 of range instead of 5.5e-8). docs/performance.md has the figures.
-pub const REUSE_HELD_LINEARIZATION: bool = false;
 
 impl<M, const N: usize, const NU: usize, const S: usize, const W: usize, const K: usize> Clone
     for OdeFmu<M, N, NU, S, W, K>
@@ -278,9 +258,6 @@ impl<M, const N: usize, const NU: usize, const S: usize, const W: usize, const K
             rest_left: self.rest_left,
             backoff: self.backoff,
             du: self.du,
-            last_u: self.last_u,
-            last_du: self.last_du,
-            last_h: self.last_h,
             _model: PhantomData,
         }
     }
@@ -309,9 +286,6 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
             rest_left: 0,
             backoff: 0,
             du: [0.0; NU],
-            last_u: [0.0; NU],
-            last_du: [0.0; NU],
-            last_h: 0.0,
             _model: PhantomData,
         };
         fmu.set_tolerances(rtol, SVector::from(M::NOMINALS) * rtol);
@@ -383,7 +357,6 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
         self.exponential.h = 0.0;
         self.exponential.h_first = 0.0;
         self.lin.forget();
-        self.last_h = 0.0;
         (self.rest_left, self.backoff) = (0, 0);
         // The input derivatives stay: a master may set them in initialization mode (a
         // fresh or reset instance has none).
@@ -418,10 +391,6 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
         // no fallback, a fresh linearization per call (a constant cost).
         let fixed = M::FIXED_STEPS.map_or(0, |i| values[i] as u64);
         exponential.fixed_steps = fixed;
-        let reuse = REUSE_HELD_LINEARIZATION
-            && fixed == 0
-            && self.last_h == h
-            && (REUSE_ACROSS_INPUT_CHANGES || (self.last_u == sys.u0 && self.last_du == sys.du));
         let (mut fallbacks, mut rest_left, mut backoff) = (self.fallbacks, self.rest_left, self.backoff);
         let mut done = false;
         let mut keep = Keep::default();
@@ -443,7 +412,7 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
                 rest_left -= 1;
             } else {
                 let mut ye = y;
-                match exponential.integrate_with(&sys, &mut ye, t, t + h, &mut self.lin, reuse) {
+                match exponential.integrate_with(&sys, &mut ye, t, t + h, &mut self.lin, true) {
                     Ok(k) => (y, done, backoff, keep) = (ye, true, 0, k),
                     // Gave up: RODAS4 for this call, and a rest for the next ones.
                     Err(_) => {
@@ -477,10 +446,9 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
         self.x = x;
         self.integrator = ig;
         self.exponential = exponential;
-        // Where RODAS4 moved the state (or the call took several steps, or the mode is
-        // fixed-step) nothing is kept: the next call linearizes afresh.
+        // Where RODAS4 moved the state, or the mode is fixed-step, nothing is kept: the next
+        // call makes its linear part afresh.
         self.lin.commit(keep);
-        (self.last_u, self.last_du, self.last_h) = (sys.u0, sys.du, h);
         (self.fallbacks, self.rest_left, self.backoff) = (fallbacks, rest_left, backoff);
         // A ramped input ends the step at its ramp's end value, and keeps ramping with
         // the same derivative until the master sets a new value or derivative.
@@ -596,8 +564,8 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
     }
 
     fn write(&self, w: &mut Writer) {
-        // The kept linearization first (the rest ends the blob as before): present or not,
-        // its Jacobian block and first step size, and the call it is keyed to.
+        // The kept linearization first: present or not, its Jacobian block and the first
+        // step size tried with it.
         match self.lin.kept_block() {
             Some((z, first_h)) => {
                 w.u8(1);
@@ -606,9 +574,6 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
             }
             None => w.u8(0),
         }
-        w.f64s(&self.last_u);
-        w.f64s(&self.last_du);
-        w.f64(self.last_h);
         w.f64s(&self.x);
         let ig = &self.integrator;
         w.f64(ig.rtol);
@@ -638,14 +603,6 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
             }
             v => return Err(format!("kept linearization flag = {v} is neither 0 nor 1")),
         };
-        let mut last_u = [0.0; NU];
-        r.f64s_into(&mut last_u, "last step's inputs")?;
-        let mut last_du = [0.0; NU];
-        r.f64s_into(&mut last_du, "last step's input derivatives")?;
-        let last_h = r.finite("last communication step size")?;
-        if last_h < 0.0 {
-            return Err(format!("last communication step size = {last_h} is negative"));
-        }
         let mut lin = Linearizations::default();
         lin.set_kept(kept)?;
         let mut x = [0.0; N];
@@ -706,7 +663,6 @@ impl<M: OdeModel<N, NU>, const N: usize, const NU: usize, const S: usize, const 
         e.h_first = eh_first;
         e.stats = estats;
         self.lin = lin;
-        (self.last_u, self.last_du, self.last_h) = (last_u, last_du, last_h);
         (self.fallbacks, self.rest_left, self.backoff) = (fallbacks, rest_left, backoff);
         self.du = du;
         Ok(())
