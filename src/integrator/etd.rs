@@ -1011,3 +1011,70 @@ mod tests {
         assert!((y - x).amax() < 1e-9 * x.amax());
     }
 }
+
+#[cfg(test)]
+mod estimate_tests {
+    use super::*;
+    use crate::integrator::Rodas4;
+    use crate::models::single_track::{System, NOMINALS, RTOL_WEIGHTS};
+    use crate::physics::single_track::{initial_state, Inputs, Params};
+
+    /// Per 10 ms step of SingleTrack from the points of a tight reference (RODAS4 at 1e-12)
+    /// along `steer(t)` for 3 s: the true local error of one ETDRK4 step with the linear
+    /// part taken there, the last-stage estimate `y1 - c` and the one from the right-hand
+    /// side at the new state, `h (4 phi3 - phi2)(hA) (n(t + h, c) - n(t + h, y1))`, all in
+    /// the error norm at rtol 1e-6.
+    fn estimates(steer: impl Fn(f64) -> f64) -> Vec<(f64, f64, f64, f64)> {
+        let (p, rtol, h) = (Params::default(), 1e-6, 0.01);
+        let atol = SVector::from(NOMINALS) * rtol;
+        let w = SVector::from(RTOL_WEIGHTS);
+        let mut x =
+            SVector::from(initial_state(&p, &Inputs { mu: 1.0, ..Default::default() }, 20.0, 0.0, 0.0, [0.0; 3]));
+        let tight = SVector::from(NOMINALS) * 1e-12;
+        let mut reference =
+            Rodas4::<8> { rtol: 1e-12, atol: tight, rtol_weight: w, max_steps: u64::MAX, ..Default::default() };
+        let mut ig = Etdrk4::<8, 3, 2, 5> { rtol, atol, rtol_weight: w, ..Default::default() };
+        let mut rows = Vec::new();
+        for k in 0..300 {
+            let t = k as f64 * h;
+            let sys = System { p, u: Inputs { delta_f: steer(t), mu: 1.0, ..Default::default() } };
+            let mut slot = None;
+            let fn0 = ig.linearize(&sys, t, &x, &mut slot).expect("a linear part");
+            let a = &mut slot.as_mut().expect("filled").block;
+            let (y1, c) = ig.stages(&sys, a, t, t + h, h, &x, &fn0).expect("a step");
+            let n = |v: &SVector<f64, 8>| OdeSystem::rhs(&sys, t + h, v) - a.apply(v);
+            let d = n(&c) - n(&y1);
+            let fsal = (a.phi(3, false, &d) * 4.0 - a.phi(2, false, &d)) * h;
+            let mut exact = x;
+            reference.integrate(&sys, &mut exact, t, t + h).expect("the reference integrates");
+            let norm = |e: &SVector<f64, 8>| error_norm(e, &x, &exact, rtol, &atol, &w);
+            rows.push((t, norm(&(y1 - exact)), norm(&(y1 - c)), norm(&fsal)));
+            x = exact;
+        }
+        rows
+    }
+
+    #[test]
+    fn the_last_stage_estimate_bounds_the_error_the_sharper_one_does_not() {
+        // Measured: the last-stage estimate is 14 to 8,000 times the true error (14 at the
+        // start's transient and 19 at the step's jump, where the true error is largest,
+        // 0.27 and 2.8), the one from the right-hand side at the new state 0.004 to 5
+        // times it (0.004 at the start, 0.29 at the jump). So the last-stage one is
+        // the step's bound, and the sharper one alone would accept steps too large right
+        // after a jump (docs/performance.md, "The error estimate").
+        let sine = estimates(|t| 2f64.to_radians() * (std::f64::consts::PI * t).sin());
+        let step = estimates(|t| if t >= 0.5 { 2f64.to_radians() } else { 0.0 });
+        for (what, rows) in [("sine", &sine), ("step", &step)] {
+            for &(t, exact, last, _) in rows.iter().filter(|r| r.1 > 1e-3) {
+                assert!(last >= 10.0 * exact, "{what} at t = {t}: last-stage {last:e} vs the true {exact:e}");
+            }
+        }
+        let at = |rows: &[(f64, f64, f64, f64)], t: f64| {
+            *rows.iter().find(|r| (r.0 - t).abs() < 1e-9).expect("a step there")
+        };
+        let (_, exact, _, sharp) = at(&step, 0.5);
+        assert!(exact > 1.0 && sharp < 0.5 * exact, "the jump at 0.5 s: true {exact:e}, sharper estimate {sharp:e}");
+        let (_, exact, _, sharp) = at(&sine, 0.0);
+        assert!(exact > 0.1 && sharp < 0.01 * exact, "the start: true {exact:e}, sharper estimate {sharp:e}");
+    }
+}
