@@ -195,6 +195,51 @@ impl<const S: usize, const W: usize, const K: usize> Block<S, W, K> {
         }
     }
 
+    /// `v` in the block's coordinates: the split's (in which the block is `diag(P, Q)`)
+    /// where it has one, else the states' own; the rows outside the block as they are.
+    fn coords_of<const N: usize>(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
+        match self {
+            Block::Split(split) => {
+                let (v_s, v_w) = Self::parts(v);
+                Self::with_parts(*v, split.coords_of(&v_s, &v_w))
+            }
+            Block::Whole { .. } => *v,
+        }
+    }
+
+    /// Back from the block's coordinates ([`Block::coords_of`]).
+    fn states_of<const N: usize>(&self, x: &SVector<f64, N>) -> SVector<f64, N> {
+        match self {
+            Block::Split(split) => {
+                let (x_s, x_w) = Self::parts(x);
+                Self::with_parts(*x, split.states_of(&x_s, &x_w))
+            }
+            Block::Whole { .. } => *x,
+        }
+    }
+
+    /// `A x` in the block's coordinates.
+    fn apply_in_coords<const N: usize>(&self, x: &SVector<f64, N>) -> SVector<f64, N> {
+        match self {
+            Block::Split(split) => {
+                let (x_s, x_w) = Self::parts(x);
+                Self::with_parts(SVector::zeros(), split.apply_in_coords(&x_s, &x_w))
+            }
+            Block::Whole { .. } => self.apply(x),
+        }
+    }
+
+    /// `phi_k(tau A) x` in the block's coordinates, as [`Block::phi`].
+    fn phi_in_coords<const N: usize>(&self, k: usize, half: bool, x: &SVector<f64, N>) -> SVector<f64, N> {
+        match self {
+            Block::Split(split) => {
+                let (x_s, x_w) = Self::parts(x);
+                Self::with_parts(x * INV_FACT[k], split.phi_in_coords(k, half, &x_s, &x_w))
+            }
+            Block::Whole { .. } => self.phi(k, half, x),
+        }
+    }
+
     /// Whether the block has its split (for the tests).
     #[cfg(test)]
     fn is_split(&self) -> bool {
@@ -625,24 +670,37 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
             return Err(None);
         }
         let a = &*a;
-        let n = |tt: f64, v: &SVector<f64, N>| sys.rhs(tt, v) - a.apply(v);
-        // e^{tau A} v + tau phi_1(tau A) w = v + tau phi_1(tau A) (A v + w), given
-        // v and A v + w (A yn once per step).
-        let half = |v: &SVector<f64, N>, av_w: &SVector<f64, N>| v + a.phi(1, true, av_w) * (0.5 * hs);
+        // The stages' linear algebra in the block's coordinates, where A and its phi
+        // functions are block-diagonal (`diag(P, Q)` for a split block): a vector crosses
+        // into them once (the state, n0 and each right-hand side) and back once (each
+        // stage's increment), instead of twice per product with A or a phi function
+        // (about half the split's products per step). The stages themselves stay in the
+        // states' coordinates as increments of `yn`, so that no round trip rounds the state.
+        let y_c = a.coords_of(yn);
+        let n0 = a.coords_of(fn0);
+        // n(v) in the coordinates: the right-hand side's, less A v (given v's coordinates).
+        let n = |tt: f64, v: &SVector<f64, N>, av_c: &SVector<f64, N>| a.coords_of(&sys.rhs(tt, v)) - av_c;
+        // tau phi_1(tau A) (A v + w): the increment of e^{tau A} v + tau phi_1(tau A) w over v.
+        let half = |av_w: &SVector<f64, N>| a.phi_in_coords(1, true, av_w) * (0.5 * hs);
         let th = t + 0.5 * hs;
-        let ay = a.apply(yn);
-        let ay_n0 = ay + fn0;
-        let sa = half(yn, &ay_n0);
-        let na = n(th, &sa);
-        let sb = half(yn, &(ay + na));
-        let nb = n(th, &sb);
-        let sc = half(&sa, &(a.apply(&sa) + (nb * 2.0 - fn0)));
-        let nc = n(t_end, &sc);
+        let ay = a.apply_in_coords(&y_c);
+        let ay_n0 = ay + n0;
+        let inc_a = half(&ay_n0);
+        let sa = yn + a.states_of(&inc_a);
+        let aa = ay + a.apply_in_coords(&inc_a);
+        let na = n(th, &sa, &aa);
+        let inc_b = half(&(ay + na));
+        let sb = yn + a.states_of(&inc_b);
+        let nb = n(th, &sb, &(ay + a.apply_in_coords(&inc_b)));
+        let inc_c = half(&(aa + (nb * 2.0 - n0)));
+        let sc = sa + a.states_of(&inc_c);
+        let nc = n(t_end, &sc, &(aa + a.apply_in_coords(&inc_c)));
         self.stats.rhs_evals += 3;
-        let p = |k: usize, v: &SVector<f64, N>| a.phi(k, false, v);
+        let p = |k: usize, v: &SVector<f64, N>| a.phi_in_coords(k, false, v);
         let nab = na + nb;
         // y1 = y + h [phi1 (A y + n0) + phi2 (2 (na + nb) - 3 n0 - nc) + 4 phi3 (n0 - (na + nb) + nc)]
-        let y_new = yn + (p(1, &ay_n0) + p(2, &(nab * 2.0 - fn0 * 3.0 - nc)) + p(3, &((fn0 - nab + nc) * 4.0))) * hs;
+        let inc = (p(1, &ay_n0) + p(2, &(nab * 2.0 - n0 * 3.0 - nc)) + p(3, &((n0 - nab + nc) * 4.0))) * hs;
+        let y_new = yn + a.states_of(&inc);
         if let Some(component) = first_non_finite(&y_new) {
             return Err(Some(component));
         }

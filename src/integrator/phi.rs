@@ -373,21 +373,38 @@ impl<const S: usize, const W: usize> Split<S, W> {
         Some((l, m, p, q))
     }
 
-    /// `T U diag(p, q) U^-1 T^-1 (v_s, v_w)`.
-    fn transform(&self, p: &Mat<S>, q: &Mat<W>, v_s: &[f64; S], v_w: &[f64; W]) -> ([f64; S], [f64; W]) {
-        // T^-1, U^-1, the blocks, U, T.
+    /// `U^-1 T^-1 (v_s, v_w)`: the split's coordinates, in which the matrix it represents is
+    /// `diag(P, Q)`.
+    pub fn coords_of(&self, v_s: &[f64; S], v_w: &[f64; W]) -> ([f64; S], [f64; W]) {
         let a_w = axpy_vec(v_w, -1.0, &mul_vec(&self.l, v_s));
-        let b_s = axpy_vec(v_s, -1.0, &mul_vec(&self.m, &a_w));
-        let c_s = mul_vec(p, &b_s);
-        let c_w = mul_vec(q, &a_w);
-        let d_s = axpy_vec(&c_s, 1.0, &mul_vec(&self.m, &c_w));
-        let d_w = axpy_vec(&c_w, 1.0, &mul_vec(&self.l, &d_s));
+        (axpy_vec(v_s, -1.0, &mul_vec(&self.m, &a_w)), a_w)
+    }
+
+    /// `T U (x_s, x_w)`: back from the split's coordinates.
+    pub fn states_of(&self, x_s: &[f64; S], x_w: &[f64; W]) -> ([f64; S], [f64; W]) {
+        let d_s = axpy_vec(x_s, 1.0, &mul_vec(&self.m, x_w));
+        let d_w = axpy_vec(x_w, 1.0, &mul_vec(&self.l, &d_s));
         (d_s, d_w)
+    }
+
+    /// `diag(P, Q) (x_s, x_w)`, in the split's coordinates.
+    pub fn apply_in_coords(&self, x_s: &[f64; S], x_w: &[f64; W]) -> ([f64; S], [f64; W]) {
+        (mul_vec(&self.p, x_s), mul_vec(&self.q, x_w))
+    }
+
+    /// `diag(phi_k(h P), phi_k(h Q)) (x_s, x_w)` (`half`: of `h/2`), in the split's
+    /// coordinates, for the `h` of [`Split::set_step`].
+    pub fn phi_in_coords(&self, k: usize, half: bool, x_s: &[f64; S], x_w: &[f64; W]) -> ([f64; S], [f64; W]) {
+        let Some((_, ph_p, ph_q)) = &self.phis else { unreachable!("set_step comes first") };
+        let (p, q) = if half { (&ph_p.half[k], &ph_q.half[k]) } else { (&ph_p.full[k], &ph_q.full[k]) };
+        (mul_vec(p, x_s), mul_vec(q, x_w))
     }
 
     /// `Z' v`, the product with the matrix the split represents (see [`Split`]).
     pub fn apply_z(&self, v_s: &[f64; S], v_w: &[f64; W]) -> ([f64; S], [f64; W]) {
-        self.transform(&self.p, &self.q, v_s, v_w)
+        let (x_s, x_w) = self.coords_of(v_s, v_w);
+        let (y_s, y_w) = self.apply_in_coords(&x_s, &x_w);
+        self.states_of(&y_s, &y_w)
     }
 
     /// Makes the phi functions those of `h Z'` (the matrix the split represents, see
@@ -406,9 +423,9 @@ impl<const S: usize, const W: usize> Split<S, W> {
 
     /// `phi_k(h Z') (v_s, v_w)` (`half`: of `h Z'/2`) for the `h` of [`Split::set_step`].
     pub fn apply(&self, k: usize, half: bool, v_s: &[f64; S], v_w: &[f64; W]) -> ([f64; S], [f64; W]) {
-        let Some((_, ph_p, ph_q)) = &self.phis else { unreachable!("set_step comes first") };
-        let (p, q) = if half { (&ph_p.half[k], &ph_q.half[k]) } else { (&ph_p.full[k], &ph_q.full[k]) };
-        self.transform(p, q, v_s, v_w)
+        let (x_s, x_w) = self.coords_of(v_s, v_w);
+        let (y_s, y_w) = self.phi_in_coords(k, half, &x_s, &x_w);
+        self.states_of(&y_s, &y_w)
     }
 }
 
