@@ -603,12 +603,13 @@ impl Instance {
                 Status::Ok,
                 "logStep",
                 &format!(
-                    "t = {} s: {} steps, {} rejected, {} RHS and {} Jacobian evaluations",
+                    "t = {} s: {} steps, {} rejected, {} RHS and {} Jacobian evaluations, {} linear parts made",
                     self.time,
                     s.steps - before.steps,
                     s.rejected - before.rejected,
                     s.rhs_evals - before.rhs_evals,
-                    s.jac_evals - before.jac_evals
+                    s.jac_evals - before.jac_evals,
+                    s.linear_parts - before.linear_parts
                 ),
             );
         }
