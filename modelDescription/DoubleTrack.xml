@@ -79,7 +79,7 @@
     <Category name="logStatusWarning" description="Warnings"/>
     <Category name="logStatusDiscard" description="Discards: status information the slave does not have (fmi2Get*Status)"/>
     <Category name="logStatusFatal" description="Fatal errors: the instance can no longer be trusted"/>
-    <Category name="logStep" description="Integrator statistics of each fmi2DoStep (steps, rejections, RHS and Jacobian evaluations)"/>
+    <Category name="logStep" description="Integrator statistics of each fmi2DoStep (steps, rejections, RHS and Jacobian evaluations, linear parts of the exponential integrator made)"/>
     <Category name="logCalls" description="Every call of an fmi2 function"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" tolerance="1e-6" stepSize="0.01"/>
