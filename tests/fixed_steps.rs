@@ -52,6 +52,7 @@ fn sine(host: &Host, c: Fmi2Component, steer: &[u32], r: u32, from: u64, calls: 
             lu: now.lu - before.lu,
             time_derivative_evals: 0,
             linear_parts: now.linear_parts - before.linear_parts,
+            phi_sets: now.phi_sets - before.phi_sets,
             fallbacks: now.fallbacks - before.fallbacks,
         };
         out.push((d, get(c, r)));
@@ -86,8 +87,14 @@ fn the_default_is_error_control_and_fixed_steps_pin_the_work_of_every_call() {
             let c = ready(&host, md::GUID, fixed_vr, Some(n), tolerance);
             let n = n as u64;
             for (k, (s, r)) in sine(&host, c, &[vr::DELTA_F], vr::R, 0, 200, h).into_iter().enumerate() {
-                let want =
-                    Stats { steps: n, jac_evals: 1, linear_parts: 1, rhs_evals: 3 * n + (n - 1), ..Stats::default() };
+                let want = Stats {
+                    steps: n,
+                    jac_evals: 1,
+                    linear_parts: 1,
+                    phi_sets: 1,
+                    rhs_evals: 3 * n + (n - 1),
+                    ..Stats::default()
+                };
                 assert_eq!(s, want, "n = {n}, h = {h}, call {k}");
                 assert!(r.is_finite());
             }
@@ -108,7 +115,14 @@ fn double_track_takes_the_same_fixed_work_per_call() {
             let n = n as u64;
             assert_eq!(
                 s,
-                Stats { steps: n, jac_evals: 1, linear_parts: 1, rhs_evals: 3 * n + (n - 1), ..Stats::default() }
+                Stats {
+                    steps: n,
+                    jac_evals: 1,
+                    linear_parts: 1,
+                    phi_sets: 1,
+                    rhs_evals: 3 * n + (n - 1),
+                    ..Stats::default()
+                }
             );
             assert!(r.is_finite());
         }

@@ -404,12 +404,12 @@ fn fields(b: &[u8], nvars: usize, nx: usize, nu: usize) -> Option<Vec<Field>> {
     w.push(FieldKind::Count, "model: RODAS4 max_steps", 0);
     w.push(FieldKind::Finite, "model: RODAS4 h", 0);
     w.push(FieldKind::Finite, "model: RODAS4 h_first", 0);
-    for i in 0..7 {
+    for i in 0..8 {
         w.push(FieldKind::Count, "model: RODAS4 counters", i);
     }
     w.push(FieldKind::Finite, "model: ETDRK4 h", 0);
     w.push(FieldKind::Finite, "model: ETDRK4 h_first", 0);
-    for i in 0..7 {
+    for i in 0..8 {
         w.push(FieldKind::Count, "model: ETDRK4 counters", i);
     }
     for i in 0..3 {

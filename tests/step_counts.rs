@@ -55,12 +55,15 @@ fn tight_tolerance_runs_rodas4_with_few_rejected_steps() {
 }
 
 /// A held 2 deg steer from 20 m/s (the step steer after its step), `calls` communication
-/// steps of `h` from call `from`, on instance `c`: the yaw rate after each.
-fn held_steer(host: &Host, c: vehicle_fmu::fmi::types::Fmi2Component, from: u64, calls: u64, h: f64) -> Vec<f64> {
+/// steps of `h_ns` nanoseconds from call `from`, on instance `c`, with time kept as libcosim
+/// keeps it: in integer nanoseconds, the step size passed as `t(k+1) - t(k)` in doubles
+/// (not exactly `h_ns * 1e-9`). The yaw rate after each.
+fn held_steer(host: &Host, c: vehicle_fmu::fmi::types::Fmi2Component, from: u64, calls: u64, h_ns: u64) -> Vec<f64> {
+    let seconds = |k: u64| (k * h_ns) as f64 * 1e-9;
     let mut r = Vec::new();
     for k in from..from + calls {
         set(host, c, vr::DELTA_F, 2f64.to_radians());
-        assert_eq!(unsafe { fmi2DoStep(c, k as f64 * h, h, 1) }, 0, "{}", host.last());
+        assert_eq!(unsafe { fmi2DoStep(c, seconds(k), seconds(k + 1) - seconds(k), 1) }, 0, "{}", host.last());
         r.push(get(c, vr::R));
     }
     r
@@ -81,8 +84,8 @@ fn held_inputs_keep_the_linear_part_within_its_drift_and_a_restored_state_contin
     // bound, and 191 of 202).
     let host = Host::new();
     let c = host.ready(CS, &[], None);
-    let (h, calls) = (0.001, 2000);
-    held_steer(&host, c, 0, calls, h);
+    let (h_ns, calls) = (1_000_000, 2000);
+    held_steer(&host, c, 0, calls, h_ns);
     let s = stats(c);
     assert!(s.jac_evals >= calls && s.linear_parts * 5 < calls, "{s:?}");
     assert_eq!(s.fallbacks, 0, "{s:?}");
@@ -94,9 +97,12 @@ fn held_inputs_keep_the_linear_part_within_its_drift_and_a_restored_state_contin
     assert_eq!(unsafe { fmi2SerializedFMUstateSize(c, st, &mut n) }, 0);
     let mut blob = vec![0u8; n];
     assert_eq!(unsafe { fmi2SerializeFMUstate(c, st, blob.as_mut_ptr() as *mut Fmi2Byte, n) }, 0);
-    let first = held_steer(&host, c, calls, 500, h);
+    let first = held_steer(&host, c, calls, 500, h_ns);
     let s2 = stats(c);
+    // The continuation keeps its linear parts and their phi functions (the last step of a
+    // call takes the kept step size where the master's h differs from it by rounding).
     assert!((s2.linear_parts - s.linear_parts) * 5 < 500, "the continuation made a linear part per call: {s2:?}");
+    assert!((s2.phi_sets - s.phi_sets) * 5 < 500, "the continuation made phi functions per call: {s2:?}");
     let d = host.ready(CS, &[], None);
     let mut sd: vehicle_fmu::fmi::types::Fmi2FmuState = std::ptr::null_mut();
     assert_eq!(
@@ -106,7 +112,7 @@ fn held_inputs_keep_the_linear_part_within_its_drift_and_a_restored_state_contin
         host.last()
     );
     assert_eq!(unsafe { fmi2SetFMUstate(d, sd) }, 0, "{}", host.last());
-    let second = held_steer(&host, d, calls, 500, h);
+    let second = held_steer(&host, d, calls, 500, h_ns);
     assert_eq!(
         first.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
         second.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
@@ -120,11 +126,11 @@ fn a_step_size_that_differs_by_rounding_changes_no_decision() {
     // fmpy passes h = 0.001 at every point; libcosim keeps time in integer nanoseconds and
     // passes t(k+1) - t(k) in doubles, which differs from 0.001 in its last bits. The kept
     // linear part's use depends on its drift, not on the bits of h, and a last step that
-    // differs from the kept step size by rounding takes that size: the same work (phi
-    // functions made 672 times in both runs; 1,850 times with the rounded h where the last
-    // step keeps its own size), and the same trajectory up to rounding (the old rule, reuse
-    // only where h was exactly the previous call's, set libcosim and fmpy 1.2e-6 of a
-    // signal's range apart).
+    // differs from the kept step size by rounding takes that size: the same work, phi
+    // functions included (measured 672 sets in both runs; 1,850 with the rounded h where the
+    // last step keeps its own size), and the same trajectory up to rounding (the old rule,
+    // reuse only where h was exactly the previous call's, set libcosim and fmpy 1.2e-6 of
+    // a signal's range apart).
     let host = Host::new();
     let run = |rounded: bool| {
         let c = host.ready(CS, &[], None);

@@ -31,7 +31,8 @@ pub const MAGIC: &[u8; 8] = b"VFMUSTAT";
 /// Version of the serialized format this library writes and reads.
 /// 5: the exponential integrator's kept linearization and the call it is keyed to (issue 16).
 /// 6: the kept linearization alone (kept by its drift from the Jacobian, not by the
-/// call's inputs), and a seventh work counter, the linear parts made.
+/// call's inputs), and two more work counters, the linear parts and the phi-function sets
+/// made.
 pub const FORMAT_VERSION: u32 = 6;
 /// Bytes before the checksummed part.
 pub const HEADER_LEN: usize = 28;

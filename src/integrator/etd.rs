@@ -180,6 +180,14 @@ impl<const S: usize, const W: usize, const K: usize> Block<S, W, K> {
         }
     }
 
+    /// The step size the phi functions are made for, if any.
+    fn phi_step(&self) -> Option<f64> {
+        match self {
+            Block::Split(split) => split.phi_step(),
+            Block::Whole { phis, .. } => phis.as_ref().map(|(h, _)| *h),
+        }
+    }
+
     /// `phi_k(tau A) v`, `tau = h/2` (`half`) or `h`, for the step size of [`Block::set_step`].
     fn phi<const N: usize>(&self, k: usize, half: bool, v: &SVector<f64, N>) -> SVector<f64, N> {
         match self {
@@ -312,7 +320,8 @@ struct Linearization<const S: usize, const W: usize, const K: usize> {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Linearizations<const S: usize, const W: usize, const K: usize> {
     slots: [Option<Linearization<S, W, K>>; 2],
-    /// The slot of the kept linearization (None: none; the next call takes a Jacobian).
+    /// The slot of the kept linearization (None: none; the next call makes its linear part
+    /// from its own Jacobian).
     kept: Option<usize>,
 }
 
@@ -336,7 +345,7 @@ impl<const S: usize, const W: usize, const K: usize> Linearizations<S, W, K> {
     }
 
     /// Restores a kept linearization from [`Linearizations::kept_block`] (None: none, the
-    /// next call takes a Jacobian). `Err`, leaving `self` unchanged, where the block is not
+    /// next call makes its linear part anew). `Err`, leaving `self` unchanged, where the block is not
     /// finite or the step size not > 0.
     pub fn set_kept(&mut self, kept: Option<(Mat<K>, f64)>) -> Result<(), String> {
         let Some((z, first_h)) = kept else {
@@ -354,8 +363,9 @@ impl<const S: usize, const W: usize, const K: usize> Linearizations<S, W, K> {
         Ok(())
     }
 
-    /// Drops the kept linearization: the next call takes a Jacobian where it starts (after
-    /// the inputs or the step size changed, or the state was set from outside).
+    /// Drops the kept linearization: the next call makes its linear part from the Jacobian
+    /// where it starts (after the state was set from outside, at initialization, after a
+    /// fallback to RODAS4).
     pub fn forget(&mut self) {
         self.kept = None;
     }
@@ -402,7 +412,12 @@ pub fn drift<const K: usize>(z: &Mat<K>, a: &Mat<K>, scale: &[f64; K], h: f64) -
     let mut worst = 0.0f64;
     for i in 0..K {
         let row: f64 = (0..K).map(|j| (z[i][j] - a[i][j]).abs() * scale[j]).sum();
-        worst = worst.max(row / scale[i]);
+        let rate = row / scale[i];
+        // A row that is not a number (a zero or NaN scale) is no evidence of a small drift.
+        if rate.is_nan() {
+            return f64::INFINITY;
+        }
+        worst = worst.max(rate);
     }
     h * worst
 }
@@ -452,6 +467,24 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         let (f, z) = self.block_jacobian(sys, t, y)?;
         self.stats.linear_parts += 1;
         Ok(f - install(slot, &z).apply(y))
+    }
+
+    /// As [`Etdrk4::linearize`], with the call's start `(t0, f0, z0)` (its right-hand side
+    /// and Jacobian block): at `t = t0` the linear part is made from them, the state being
+    /// the call's first, instead of taking the same Jacobian again.
+    fn relinearize<Sys: OdeSystem<N>>(
+        &mut self,
+        sys: &Sys,
+        t: f64,
+        y: &SVector<f64, N>,
+        (t0, f0, z0): (f64, &SVector<f64, N>, &Mat<K>),
+        slot: &mut Option<Linearization<S, W, K>>,
+    ) -> Result<SVector<f64, N>, Failure> {
+        if t != t0 {
+            return self.linearize(sys, t, y, slot);
+        }
+        self.stats.linear_parts += 1;
+        Ok(f0 - install(slot, z0).apply(y))
     }
 
     /// `f` and the Jacobian's leading `K x K` block at `(t, y)`, counted.
@@ -520,19 +553,20 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         // (then its split and phi functions serve again), else that block's. The slot of
         // A (and of the block it was made from), where A was taken (NaN: in an earlier
         // call; a rejected step then takes it anew, as the steps' shrinking does) and the
-        // first step tried with it (infinite: none yet).
+        // first step tried with it in this call (infinite: none yet).
         let (f0, z0) = self.block_jacobian(sys, t0, y)?;
         let first_step = span / (span / h * (1.0 - 1e-12)).ceil().max(1.0);
         let scale: [f64; K] = std::array::from_fn(|i| self.rtol * self.rtol_weight[i] * y[i].abs() + self.atol[i]);
         let kept = lin.kept.filter(|&k| {
             reuse && lin.slots[k].as_ref().is_some_and(|l| drift(&z0, &l.z, &scale, first_step) < self.max_drift)
         });
-        let (mut a_at, mut a_h, mut cur) = match kept {
-            Some(k) => (f64::NAN, lin.slots[k].as_ref().map_or(f64::INFINITY, |l| l.first_h), k),
+        // `snap`: the kept linear part's first step size, whose phi functions it holds.
+        let (mut a_at, mut a_h, mut cur, snap) = match kept {
+            Some(k) => (f64::NAN, f64::INFINITY, k, lin.slots[k].as_ref().map_or(f64::NAN, |l| l.first_h)),
             None => {
                 install(&mut lin.slots[fresh], &z0);
                 self.stats.linear_parts += 1;
-                (t0, f64::INFINITY, fresh)
+                (t0, f64::INFINITY, fresh, f64::NAN)
             }
         };
         let Some(l) = &lin.slots[cur] else { unreachable!("A's slot holds a linearization") };
@@ -558,11 +592,11 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
                 }
             }
             // The last step of a call whose length differs from the first step tried with a
-            // kept linear part by rounding only (a master passing t(k+1) - t(k) for h) is
-            // of that size, whose phi functions it holds: the same work, and the same
-            // trajectory, whichever way the master computes its step size.
-            if last && a_at.is_nan() && (hs - a_h).abs() <= 1e-10 * a_h {
-                hs = a_h;
+            // kept linear part by rounding only (a master passing t(k+1) - t(k) for h: a
+            // few ulps of t) is of that size, whose phi functions it holds: the same work,
+            // and the same trajectory, whichever way the master computes its step size.
+            if last && a_at.is_nan() && (hs - snap).abs() <= 1e-10 * snap + 8.0 * f64::EPSILON * t1.abs() {
+                hs = snap;
             }
             if attempts >= self.max_steps {
                 return Err(Failure::TooManySteps { t, steps: attempts });
@@ -573,8 +607,8 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
             // Steps shrunk to a quarter of the first one tried with A, where A was not
             // taken: the rates have moved away from A (an explicit remainder that grows
             // stiff keeps the steps at its stability limit without a rejection). A anew.
-            if a_at != t && hs * 4.0 < a_h {
-                fn0 = self.linearize(sys, t, &yn, &mut lin.slots[fresh])?;
+            if a_at != t && a_h.is_finite() && hs * 4.0 < a_h {
+                fn0 = self.relinearize(sys, t, &yn, (t0, &f0, &z0), &mut lin.slots[fresh])?;
                 (a_at, a_h, cur) = (t, f64::INFINITY, fresh);
             }
             if a_h == f64::INFINITY {
@@ -633,7 +667,7 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
                     if a_at.is_nan() {
                         h = tried;
                     }
-                    fn0 = self.linearize(sys, t, &yn, &mut lin.slots[fresh])?;
+                    fn0 = self.relinearize(sys, t, &yn, (t0, &f0, &z0), &mut lin.slots[fresh])?;
                     (a_at, a_h, cur) = (t, f64::INFINITY, fresh);
                 }
             }
@@ -666,9 +700,11 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         yn: &SVector<f64, N>,
         fn0: &SVector<f64, N>,
     ) -> Result<(SVector<f64, N>, SVector<f64, N>), Option<usize>> {
+        let made = a.phi_step() != Some(hs);
         if !a.set_step(hs) {
             return Err(None);
         }
+        self.stats.phi_sets += made as u64;
         let a = &*a;
         // The stages' linear algebra in the block's coordinates, where A and its phi
         // functions are block-diagonal (`diag(P, Q)` for a split block): a vector crosses
@@ -933,6 +969,15 @@ mod tests {
     }
 
     #[test]
+    fn a_drift_without_a_scale_is_infinite() {
+        // A zero or NaN error scale leaves its row 0/0 or NaN: no evidence of a small drift.
+        let (z, a) = ([[0.0, 0.0], [0.0, 1.0]], [[0.0; 2]; 2]);
+        assert_eq!(drift(&z, &a, &[1.0, 0.0], 0.01), f64::INFINITY);
+        assert_eq!(drift(&z, &a, &[1.0, f64::NAN], 0.01), f64::INFINITY);
+        assert!((drift(&z, &a, &[1.0, 2.0], 0.01) - 0.01).abs() < 1e-15);
+    }
+
+    #[test]
     fn a_kept_linear_part_serves_until_it_drifts_past_the_bound() {
         // 50 calls of 10 ms, one step each. The kept A's drift after k calls is the stiff
         // rate's change times the step: 0.01 * 2000 * c * 0.01 k = 0.2 c k (the one entry
@@ -962,6 +1007,51 @@ mod tests {
             assert_eq!(ig.stats.jac_evals, 50, "c = {c}: one Jacobian per call, for the drift: {:?}", ig.stats);
             assert_eq!(ig.stats.linear_parts, parts, "c = {c}, max_drift = {max_drift}: {:?}", ig.stats);
         }
+    }
+
+    /// y0' = -0.5 y0 + 1 + g(t) and y1' = -2000 y1 + y0, with a fast forcing g = 50 sin(300 t)
+    /// from t = 0.05 on: a constant Jacobian, so a kept linear part never drifts, but a 10 ms
+    /// step into the forcing is far off.
+    struct Forced;
+    impl OdeSystem<2> for Forced {
+        fn rhs(&self, t: f64, y: &SVector<f64, 2>) -> SVector<f64, 2> {
+            let g = if t > 0.05 { 50.0 * (300.0 * (t - 0.05)).sin() } else { 0.0 };
+            SVector::<f64, 2>::new(-0.5 * y[0] + 1.0 + g, -2000.0 * y[1] + y[0])
+        }
+        fn jacobian(&self, t: f64, y: &SVector<f64, 2>) -> (SVector<f64, 2>, SMatrix<f64, 2, 2>) {
+            (self.rhs(t, y), SMatrix::<f64, 2, 2>::new(-0.5, 0.0, 1.0, -2000.0))
+        }
+    }
+
+    #[test]
+    fn a_kept_linear_part_rejected_at_the_start_is_remade_from_the_start_s_jacobian() {
+        // Five 10 ms calls keep one linear part; the sixth starts into the forcing, its first
+        // step (with the kept part) is rejected and retried with a fresh one, made from the
+        // Jacobian the call took at its start instead of the same Jacobian taken again.
+        let mut ig = Etdrk4::<2, 1, 1, 2> {
+            rtol: 1e-6,
+            atol: SVector::repeat(1e-8),
+            h: 0.01,
+            max_steps: 1000,
+            ..Default::default()
+        };
+        let mut lin = Linearizations::default();
+        let mut y = SVector::<f64, 2>::new(1.0, 0.0);
+        for k in 0..5 {
+            let t = k as f64 * 0.01;
+            let keep = ig.integrate_with(&Forced, &mut y, t, t + 0.01, &mut lin, true).expect("a step");
+            lin.commit(keep);
+        }
+        assert_eq!((ig.stats.linear_parts, ig.stats.rejected), (1, 0), "{:?}", ig.stats);
+        let before = ig.stats;
+        let keep = ig.integrate_with(&Forced, &mut y, 0.05, 0.06, &mut lin, true).expect("a step");
+        lin.commit(keep);
+        assert!(ig.stats.rejected > before.rejected, "the first step was not rejected: {:?}", ig.stats);
+        // Measured: 2 linear parts and 2 Jacobians in the call (the start's, shared by the
+        // retry there, and one where a later step was rejected); 3 Jacobians if the retry
+        // took its own.
+        let (jacobians, parts) = (ig.stats.jac_evals - before.jac_evals, ig.stats.linear_parts - before.linear_parts);
+        assert!(parts >= 1 && jacobians == parts, "{jacobians} Jacobians for {parts} linear parts: {:?}", ig.stats);
     }
 
     #[test]

@@ -407,6 +407,11 @@ impl<const S: usize, const W: usize> Split<S, W> {
         self.states_of(&y_s, &y_w)
     }
 
+    /// The step size the phi functions are made for, if any.
+    pub fn phi_step(&self) -> Option<f64> {
+        self.phis.as_ref().map(|(h, _, _)| *h)
+    }
+
     /// Makes the phi functions those of `h Z'` (the matrix the split represents, see
     /// [`Split`]); `false` if they are not finite.
     pub fn set_step(&mut self, h: f64) -> bool {

@@ -69,6 +69,9 @@ pub struct Stats {
     /// Linear parts made from a new Jacobian block (the exponential integrator's splits
     /// with their phi functions; a kept one that serves again costs none).
     pub linear_parts: u64,
+    /// Sets of phi functions made (the exponential integrator's, one per linear part and
+    /// step size; a step of the size they were last made for costs none).
+    pub phi_sets: u64,
     /// Calls the exponential integrator gave back to RODAS4 (counted by the model that
     /// combines them; 0 for either integrator alone).
     pub fallbacks: u64,
@@ -85,6 +88,7 @@ impl std::ops::Add for Stats {
             lu: self.lu + o.lu,
             time_derivative_evals: self.time_derivative_evals + o.time_derivative_evals,
             linear_parts: self.linear_parts + o.linear_parts,
+            phi_sets: self.phi_sets + o.phi_sets,
             fallbacks: self.fallbacks + o.fallbacks,
         }
     }

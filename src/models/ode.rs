@@ -202,13 +202,14 @@ fn read_counter(r: &mut Reader, what: &str) -> Result<u64, String> {
 
 /// An integrator's work counters, in the serialized FMU state.
 fn write_stats(w: &mut Writer, s: &Stats) {
-    for c in [s.steps, s.rejected, s.rhs_evals, s.jac_evals, s.lu, s.time_derivative_evals, s.linear_parts] {
+    for c in [s.steps, s.rejected, s.rhs_evals, s.jac_evals, s.lu, s.time_derivative_evals, s.linear_parts, s.phi_sets]
+    {
         w.u64(c);
     }
 }
 
 fn read_stats(r: &mut Reader, whose: &str) -> Result<Stats, String> {
-    let mut c = [0u64; 7];
+    let mut c = [0u64; 8];
     for (i, v) in c.iter_mut().enumerate() {
         *v = read_counter(r, &format!("{whose} counter {i}"))?;
     }
@@ -220,6 +221,7 @@ fn read_stats(r: &mut Reader, whose: &str) -> Result<Stats, String> {
         lu: c[4],
         time_derivative_evals: c[5],
         linear_parts: c[6],
+        phi_sets: c[7],
         fallbacks: 0,
     })
 }
