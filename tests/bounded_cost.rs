@@ -7,14 +7,13 @@ mod common;
 
 use common::*;
 use vehicle_fmu::fmi::exports::*;
-use vehicle_fmu::fmi::instance::Instance;
 use vehicle_fmu::fmi::types::*;
 use vehicle_fmu::models::double_track::md as dt;
 use vehicle_fmu::models::ode::{step_budget, MAX_COMMUNICATION_STEP};
 use vehicle_fmu::models::single_track::md as st;
 
 fn steps(c: Fmi2Component) -> u64 {
-    unsafe { with_instance(c, Instance::stats) }.expect("a live instance").steps
+    stats(c).steps
 }
 
 /// A DoubleTrack co-simulation instance after `n` 10 ms steps of a 0.7 Hz sine steer.

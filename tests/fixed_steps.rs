@@ -7,15 +7,15 @@ mod common;
 
 use common::*;
 use vehicle_fmu::fmi::exports::*;
-use vehicle_fmu::fmi::instance::Instance;
 use vehicle_fmu::fmi::types::{Fmi2Byte, Fmi2Component, Fmi2FmuState};
 use vehicle_fmu::integrator::Stats;
 use vehicle_fmu::models::double_track::md as dt;
 use vehicle_fmu::models::single_track::md::{self, vr};
 
-fn stats(c: Fmi2Component) -> Stats {
-    // SAFETY: the component is this library's `Instance`, alive until the caller frees it.
-    unsafe { with_instance(c, Instance::stats) }.expect("a live instance")
+/// The work of one fixed-step call of `n` steps: one Jacobian with its linear part and phi
+/// functions, 3 stage right-hand sides per step and one between steps.
+fn fixed_work(n: u64) -> Stats {
+    Stats { steps: n, jac_evals: 1, linear_parts: 1, phi_sets: 1, rhs_evals: 3 * n + (n - 1), ..Stats::default() }
 }
 
 /// An initialized co-simulation instance of the model `guid` with `fixed_steps` set (None:
@@ -87,15 +87,7 @@ fn the_default_is_error_control_and_fixed_steps_pin_the_work_of_every_call() {
             let c = ready(&host, md::GUID, fixed_vr, Some(n), tolerance);
             let n = n as u64;
             for (k, (s, r)) in sine(&host, c, &[vr::DELTA_F], vr::R, 0, 200, h).into_iter().enumerate() {
-                let want = Stats {
-                    steps: n,
-                    jac_evals: 1,
-                    linear_parts: 1,
-                    phi_sets: 1,
-                    rhs_evals: 3 * n + (n - 1),
-                    ..Stats::default()
-                };
-                assert_eq!(s, want, "n = {n}, h = {h}, call {k}");
+                assert_eq!(s, fixed_work(n), "n = {n}, h = {h}, call {k}");
                 assert!(r.is_finite());
             }
             unsafe { fmi2FreeInstance(c) };
@@ -113,17 +105,7 @@ fn double_track_takes_the_same_fixed_work_per_call() {
         let steer = [dt::vr::DELTA_FL, dt::vr::DELTA_FR];
         for (s, r) in sine(&host, c, &steer, dt::vr::R, 0, 100, 0.01) {
             let n = n as u64;
-            assert_eq!(
-                s,
-                Stats {
-                    steps: n,
-                    jac_evals: 1,
-                    linear_parts: 1,
-                    phi_sets: 1,
-                    rhs_evals: 3 * n + (n - 1),
-                    ..Stats::default()
-                }
-            );
+            assert_eq!(s, fixed_work(n));
             assert!(r.is_finite());
         }
         unsafe { fmi2FreeInstance(c) };

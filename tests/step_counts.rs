@@ -7,7 +7,6 @@ mod common;
 
 use common::*;
 use vehicle_fmu::fmi::exports::*;
-use vehicle_fmu::fmi::instance::Instance;
 use vehicle_fmu::integrator::Stats;
 use vehicle_fmu::models::single_track::md::vr;
 
@@ -21,8 +20,7 @@ fn sine_steer(tolerance: Option<f64>) -> Stats {
         set(&host, c, vr::DELTA_F, 2f64.to_radians() * (std::f64::consts::PI * t).sin());
         assert_eq!(unsafe { fmi2DoStep(c, t, 0.01, 1) }, 0, "{}", host.last());
     }
-    // SAFETY: the component is this library's `Instance`, alive until freed below.
-    let s = unsafe { with_instance(c, Instance::stats) }.expect("a live instance");
+    let s = stats(c);
     unsafe { fmi2FreeInstance(c) };
     s
 }
@@ -67,11 +65,6 @@ fn held_steer(host: &Host, c: vehicle_fmu::fmi::types::Fmi2Component, from: u64,
         r.push(get(c, vr::R));
     }
     r
-}
-
-fn stats(c: vehicle_fmu::fmi::types::Fmi2Component) -> Stats {
-    // SAFETY: the component is this library's `Instance`, alive until freed.
-    unsafe { with_instance(c, Instance::stats) }.expect("a live instance")
 }
 
 #[test]

@@ -203,49 +203,47 @@ impl<const S: usize, const W: usize, const K: usize> Block<S, W, K> {
         }
     }
 
-    /// `v` in the block's coordinates: the split's (in which the block is `diag(P, Q)`)
-    /// where it has one, else the states' own; the rows outside the block as they are.
-    fn coords_of<const N: usize>(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
+    /// Where the block has a split: `base` with the block's rows set to `f(split, v_s,
+    /// v_w)` of `v`'s; else `whole()`.
+    // Inlined, so that the closures become the direct calls they stand for (otherwise 0.3 %
+    // more instructions on the sine steers).
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn by_split<const N: usize>(
+        &self,
+        v: &SVector<f64, N>,
+        base: SVector<f64, N>,
+        f: impl FnOnce(&Split<S, W>, &[f64; S], &[f64; W]) -> ([f64; S], [f64; W]),
+        whole: impl FnOnce() -> SVector<f64, N>,
+    ) -> SVector<f64, N> {
         match self {
             Block::Split(split) => {
                 let (v_s, v_w) = Self::parts(v);
-                Self::with_parts(*v, split.coords_of(&v_s, &v_w))
+                Self::with_parts(base, f(split, &v_s, &v_w))
             }
-            Block::Whole { .. } => *v,
+            Block::Whole { .. } => whole(),
         }
+    }
+
+    /// `v` in the block's coordinates: the split's (in which the block is `diag(P, Q)`)
+    /// where it has one, else the states' own; the rows outside the block as they are.
+    fn coords_of<const N: usize>(&self, v: &SVector<f64, N>) -> SVector<f64, N> {
+        self.by_split(v, *v, Split::coords_of, || *v)
     }
 
     /// Back from the block's coordinates ([`Block::coords_of`]).
     fn states_of<const N: usize>(&self, x: &SVector<f64, N>) -> SVector<f64, N> {
-        match self {
-            Block::Split(split) => {
-                let (x_s, x_w) = Self::parts(x);
-                Self::with_parts(*x, split.states_of(&x_s, &x_w))
-            }
-            Block::Whole { .. } => *x,
-        }
+        self.by_split(x, *x, Split::states_of, || *x)
     }
 
     /// `A x` in the block's coordinates.
     fn apply_in_coords<const N: usize>(&self, x: &SVector<f64, N>) -> SVector<f64, N> {
-        match self {
-            Block::Split(split) => {
-                let (x_s, x_w) = Self::parts(x);
-                Self::with_parts(SVector::zeros(), split.apply_in_coords(&x_s, &x_w))
-            }
-            Block::Whole { .. } => self.apply(x),
-        }
+        self.by_split(x, SVector::zeros(), Split::apply_in_coords, || self.apply(x))
     }
 
     /// `phi_k(tau A) x` in the block's coordinates, as [`Block::phi`].
     fn phi_in_coords<const N: usize>(&self, k: usize, half: bool, x: &SVector<f64, N>) -> SVector<f64, N> {
-        match self {
-            Block::Split(split) => {
-                let (x_s, x_w) = Self::parts(x);
-                Self::with_parts(x * INV_FACT[k], split.phi_in_coords(k, half, &x_s, &x_w))
-            }
-            Block::Whole { .. } => self.phi(k, half, x),
-        }
+        self.by_split(x, x * INV_FACT[k], |split, s, w| split.phi_in_coords(k, half, s, w), || self.phi(k, half, x))
     }
 
     /// Whether the block has its split (for the tests).
@@ -392,6 +390,11 @@ fn install<'a, const S: usize, const W: usize, const K: usize>(
         None => slot.insert(Linearization { z: *z, block: Block::from_block(z), first_h: f64::INFINITY }),
     };
     &l.block
+}
+
+/// The size of the equal steps, at most `h` (up to rounding), that `span` is divided into.
+fn equal_step(span: f64, h: f64) -> f64 {
+    span / (span / h * (1.0 - 1e-12)).ceil().max(1.0)
 }
 
 /// How far the linear part `a` is from the Jacobian block `z` over a step of `h`, in the
@@ -555,7 +558,7 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         // call; a rejected step then takes it anew, as the steps' shrinking does) and the
         // first step tried with it in this call (infinite: none yet).
         let (f0, z0) = self.block_jacobian(sys, t0, y)?;
-        let first_step = span / (span / h * (1.0 - 1e-12)).ceil().max(1.0);
+        let first_step = equal_step(span, h);
         let scale: [f64; K] = std::array::from_fn(|i| self.rtol * self.rtol_weight[i] * y[i].abs() + self.atol[i]);
         let kept = lin.kept.filter(|&k| {
             reuse && lin.slots[k].as_ref().is_some_and(|l| drift(&z0, &l.z, &scale, first_step) < self.max_drift)
@@ -577,7 +580,7 @@ impl<const N: usize, const S: usize, const W: usize, const K: usize> Etdrk4<N, S
         loop {
             let remaining = t1 - t;
             if hs == 0.0 {
-                hs = remaining / (remaining / h * (1.0 - 1e-12)).ceil().max(1.0);
+                hs = equal_step(remaining, h);
             }
             // The last step ends exactly at t1, its size hs (what the phi functions are
             // for) differing from the rest by rounding only. A rest that would leave a

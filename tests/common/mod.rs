@@ -96,6 +96,12 @@ impl Host {
     }
 }
 
+/// The integrator work of a live instance of this library so far.
+pub fn stats(c: Fmi2Component) -> vehicle_fmu::integrator::Stats {
+    // SAFETY: the component is this library's `Instance`, alive until the caller frees it.
+    unsafe { with_instance(c, vehicle_fmu::fmi::instance::Instance::stats) }.expect("a live instance")
+}
+
 pub fn get(c: Fmi2Component, r: u32) -> f64 {
     let mut v = f64::NAN;
     assert_eq!(unsafe { fmi2GetReal(c, &r, 1, &mut v) }, 0, "fmi2GetReal({r})");
